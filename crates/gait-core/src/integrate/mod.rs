@@ -1,0 +1,1 @@
+//! ODE integrators (filled in by the integrator work).

@@ -1,0 +1,1 @@
+//! Onyshko & Winter (1980).
