@@ -1,0 +1,467 @@
+//! The Onyshko & Winter (1980) 7-segment model: equations of motion `[a_ij] θ̈ = b` in every
+//! phase, kinematics, floor and joint reactions, energy and power.
+//!
+//! | code | paper | meaning |
+//! |---|---|---|
+//! | `q`, `qd`, `qdd` (dim 7) | θ_i, θ̇_i, θ̈_i | absolute segment angles, up the body, CCW from +x |
+//! | `moments` (dim 6) | M_ra, M_rk, M_rh, M_lh, M_lk, M_la | joint moments, +M on the distal segment |
+//! | `s` | S | Phase 1: initial left-toe → right-heel distance (left toe at (−S, 0)) |
+//! | `mass_matrix` | a_ij = c_ij cos(θ_i − θ_j), eq. (4), (A2) | |
+//! | `rhs` | b_i, (A4) and (A11) | velocity, spring, gravity, moment and damper terms |
+
+use nalgebra::Cholesky;
+
+use super::chain::{Trig, N_SEG};
+use super::foot::FootGeometry;
+use super::params::Params;
+use super::phase::{seg, Phase, PhaseLayout, Point, N_POINTS};
+use super::{double_support, foot_flat, heel_pivot, toe_pivot};
+use crate::error::{GaitError, Result};
+use crate::math::{Matrix, Vec2, Vector};
+
+/// Segment angles, velocities or accelerations θ1…θ7 (rad, rad/s, rad/s²).
+pub type Q = Vector<N_SEG>;
+/// Number of joint moments.
+pub const N_MOMENTS: usize = 6;
+/// Joint moments `M_ra, M_rk, M_rh, M_lh, M_lk, M_la` (N·m).
+///
+/// Sign convention (the paper's R_i terms): a joint moment acts `+M` on the segment below
+/// the joint (distal) and `−M` on the one above (proximal), counter-clockwise positive with
+/// x forward and y up, as in Winter's tables. So `M_ra < 0` is a plantarflexor moment on the
+/// foot (it turns the toe down), `M_rk > 0` turns the shank counter-clockwise against the
+/// thigh (a knee extensor), `M_rh < 0` turns the thigh clockwise against HAT (a hip
+/// extensor).
+pub type Moments = Vector<N_MOMENTS>;
+/// A 7 × 7 matrix.
+pub type Matrix7 = Matrix<N_SEG, N_SEG>;
+
+/// Joint names in [`Moments`] order.
+pub const MOMENT_NAMES: [&str; N_MOMENTS] = ["M_ra", "M_rk", "M_rh", "M_lh", "M_lk", "M_la"];
+
+/// (distal, proximal) segment of each joint, in [`Moments`] order.
+pub const JOINTS: [(usize, usize); N_MOMENTS] = [
+    (seg::RIGHT_FOOT, seg::RIGHT_SHANK),
+    (seg::RIGHT_SHANK, seg::RIGHT_THIGH),
+    (seg::RIGHT_THIGH, seg::HAT),
+    (seg::LEFT_THIGH, seg::HAT),
+    (seg::LEFT_SHANK, seg::LEFT_THIGH),
+    (seg::LEFT_FOOT, seg::LEFT_SHANK),
+];
+
+/// Energy of the model (J).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Energy {
+    /// Kinetic energy ½ θ̇ᵀ[a_ij]θ̇.
+    pub kinetic: f64,
+    /// Gravitational potential energy Σ m g y (floor y = 0).
+    pub gravitational: f64,
+    /// Hip spring energy ½ S_k |Δ|² (Phase 1 only).
+    pub spring: f64,
+}
+
+impl Energy {
+    /// Total mechanical energy.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.gravitational + self.spring
+    }
+}
+
+/// Floor reactions (N), the force the floor exerts on the body at each contact.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct FloorReactions {
+    /// On the right foot: at the heel (phases 1–2), the whole foot (3), the toe (4).
+    pub right: Vec2,
+    /// On the left toe (Phase 1 only).
+    pub left: Option<Vec2>,
+}
+
+/// Named point positions (m) in the floor frame (origin at the right heel's contact point).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Points(pub [Vec2; N_POINTS]);
+
+impl Points {
+    /// One point.
+    pub fn get(&self, point: Point) -> Vec2 {
+        self.0[point.index()]
+    }
+    /// `(name, position)` pairs.
+    pub fn named(&self) -> impl Iterator<Item = (&'static str, Vec2)> + '_ {
+        Point::ALL.iter().map(move |p| (p.name(), self.get(*p)))
+    }
+}
+
+/// The 7-segment model: parameters plus the four phase layouts built from them.
+///
+/// ```
+/// use gait_core::onyshko_winter::{OnyshkoWinter, Phase, Q, Moments};
+/// let model = OnyshkoWinter::table_a1();
+/// let q = Q::from([0.967, 1.6, 1.5, 1.57, 1.6, 1.5, 2.621]);
+/// let qdd = model.accelerations(Phase::HeelPivot, &q, &Q::zeros(), &Moments::zeros(), 0.0).unwrap();
+/// assert!(qdd.iter().all(|v| v.is_finite()));
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct OnyshkoWinter {
+    params: Params,
+    foot: FootGeometry,
+    layouts: [PhaseLayout; 4],
+}
+
+impl OnyshkoWinter {
+    /// Validate `params` and build the four phase layouts (once).
+    pub fn new(params: Params) -> Result<Self> {
+        params.validate()?;
+        let foot = FootGeometry::new(&params);
+        let layouts = [
+            double_support::layout(&params, &foot),
+            heel_pivot::layout(&params, &foot),
+            foot_flat::layout(&params, &foot),
+            toe_pivot::layout(&params, &foot),
+        ];
+        Ok(Self {
+            params,
+            foot,
+            layouts,
+        })
+    }
+
+    /// The model with Table A1's constants.
+    pub fn table_a1() -> Self {
+        // Table A1 validates (tested), so this cannot fail.
+        Self::new(Params::default()).unwrap_or_else(|e| unreachable!("Table A1 invalid: {e}"))
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The foot triangle.
+    pub fn foot(&self) -> &FootGeometry {
+        &self.foot
+    }
+
+    /// The layout (points, bodies and constant coefficients) of a phase.
+    pub fn layout(&self, phase: Phase) -> &PhaseLayout {
+        &self.layouts[phase.index()]
+    }
+
+    /// `[a_ij]`, eq. (4): `a_ij = c_ij cos(θ_i − θ_j)` (plus the `s_ij` term of the generic
+    /// chain, zero here). In Phase 3 row and column 1 are zero (the foot is fixed).
+    pub fn mass_matrix(&self, phase: Phase, q: &Q) -> Matrix7 {
+        self.mass_matrix_trig(phase, &Trig::new(q))
+    }
+
+    fn mass_matrix_trig(&self, phase: Phase, trig: &Trig) -> Matrix7 {
+        let k = &self.layouts[phase.index()].coefficients;
+        let mut a = Matrix7::zeros();
+        for i in 0..N_SEG {
+            a[(i, i)] = k.c[(i, i)];
+            for j in (i + 1)..N_SEG {
+                let (cos_ij, sin_ij) = trig.diff(i, j);
+                let v = k.c[(i, j)] * cos_ij - k.s[(i, j)] * sin_ij;
+                a[(i, j)] = v;
+                a[(j, i)] = v;
+            }
+        }
+        a
+    }
+
+    /// Generalised forces of the joint moments: `+M` on the distal, `−M` on the proximal
+    /// segment's equation (the paper's `R_i`), N·m.
+    pub fn moment_forces(&self, phase: Phase, moments: &Moments) -> Q {
+        let mut q = Q::zeros();
+        for (m, (distal, proximal)) in moments.iter().zip(JOINTS.iter()) {
+            q[*distal] += m;
+            q[*proximal] -= m;
+        }
+        if phase == Phase::FootFlat {
+            q[seg::RIGHT_FOOT] = 0.0;
+        }
+        q
+    }
+
+    /// The hip gap Δ = hip_R − hip_L and its rate (Phase 1), m and m/s.
+    pub fn hip_gap(&self, q: &Q, qd: &Q, s: f64) -> (Vec2, Vec2) {
+        let trig = Trig::new(q);
+        self.hip_gap_trig(&trig, qd, s)
+    }
+
+    fn hip_gap_trig(&self, trig: &Trig, qd: &Q, s: f64) -> (Vec2, Vec2) {
+        match &self.layouts[0].hip_gap {
+            Some(gap) => (gap.position(trig, s), gap.velocity(trig, qd)),
+            None => (Vec2::zeros(), Vec2::zeros()),
+        }
+    }
+
+    /// Phase 1 hip spring-damper force on the left hip, `S_k Δ + f Δ̇` (N); the right thigh
+    /// receives the opposite. (A7)–(A8): the damper force is `−f (v_R − v_L)` on the right.
+    pub fn hip_spring_force(&self, q: &Q, qd: &Q, s: f64) -> Vec2 {
+        let (gap, gap_rate) = self.hip_gap(q, qd, s);
+        self.params.hip_stiffness * gap + self.params.hip_damping * gap_rate
+    }
+
+    /// `b`, (A4) / (A11): velocity (centrifugal) terms, gravity, joint moments and, in
+    /// Phase 1, the hip spring `S_k d_i [S sin θ_i + Σ_j d_j sin(θ_i − θ_j)]` and damper
+    /// moments `D_i` of (A10), all derived from the generic chain. N·m.
+    pub fn rhs(&self, phase: Phase, q: &Q, qd: &Q, moments: &Moments, s: f64) -> Q {
+        self.rhs_trig(phase, &Trig::new(q), qd, moments, s)
+    }
+
+    fn rhs_trig(&self, phase: Phase, trig: &Trig, qd: &Q, moments: &Moments, s: f64) -> Q {
+        let layout = &self.layouts[phase.index()];
+        let k = &layout.coefficients;
+        let g = self.params.gravity;
+        let mut b = self.moment_forces(phase, moments);
+        let qd2 = qd.component_mul(qd);
+        for i in 0..N_SEG {
+            // Gravity: −g Re(Γ_i e^{iθ_i}).
+            let lever = k.gravity_lever[i];
+            b[i] -= g * (lever.x * trig.cos[i] - lever.y * trig.sin[i]);
+            for j in (i + 1)..N_SEG {
+                let (cos_ij, sin_ij) = trig.diff(i, j);
+                // −[c sin(θi−θj) + s cos(θi−θj)] θ̇j² on row i; antisymmetric on row j.
+                let cij = k.c[(i, j)];
+                let sij = k.s[(i, j)];
+                b[i] -= (cij * sin_ij + sij * cos_ij) * qd2[j];
+                b[j] -= (-cij * sin_ij - sij * cos_ij) * qd2[i];
+            }
+        }
+        if let Some(gap) = &layout.hip_gap {
+            let delta = gap.position(trig, s);
+            let delta_rate = gap.velocity(trig, qd);
+            // Force on the right hip: −S_k Δ − f Δ̇; virtual work F·δΔ.
+            let force = -self.params.hip_stiffness * delta - self.params.hip_damping * delta_rate;
+            for i in 0..N_SEG {
+                b[i] += force.dot(&gap.partial(trig, i));
+            }
+        }
+        if phase == Phase::FootFlat {
+            b[seg::RIGHT_FOOT] = 0.0;
+        }
+        b
+    }
+
+    /// Angular accelerations θ̈ from `[a_ij] θ̈ = b` by Cholesky solves that follow the
+    /// phase's structure: 3 + 4 blocks in Phase 1 (eq. (3)), 6 × 6 in Phase 3 (θ̈1 = 0,
+    /// θ1 ignored), 7 × 7 otherwise (eq. (5)). No allocation.
+    ///
+    /// `s` is used in Phase 1 only. Non-finite inputs give
+    /// [`GaitError::SingularMassMatrix`] or non-finite outputs.
+    pub fn accelerations(
+        &self,
+        phase: Phase,
+        q: &Q,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+    ) -> Result<Q> {
+        let trig = Trig::new(q);
+        let a = self.mass_matrix_trig(phase, &trig);
+        let b = self.rhs_trig(phase, &trig, qd, moments, s);
+        solve_phase(phase, &a, &b)
+    }
+
+    /// Positions of every named point (m).
+    pub fn points(&self, phase: Phase, q: &Q, s: f64) -> Points {
+        let trig = Trig::new(q);
+        let layout = &self.layouts[phase.index()];
+        Points(layout.points.map(|p| p.position(&trig, s)))
+    }
+
+    /// Position of one point (m).
+    pub fn point(&self, phase: Phase, point: Point, q: &Q, s: f64) -> Vec2 {
+        self.layouts[phase.index()]
+            .point(point)
+            .position(&Trig::new(q), s)
+    }
+
+    /// Velocity of one point (m/s).
+    pub fn point_velocity(&self, phase: Phase, point: Point, q: &Q, qd: &Q) -> Vec2 {
+        self.layouts[phase.index()]
+            .point(point)
+            .velocity(&Trig::new(q), qd)
+    }
+
+    /// Acceleration of one point (m/s²).
+    pub fn point_acceleration(&self, phase: Phase, point: Point, q: &Q, qd: &Q, qdd: &Q) -> Vec2 {
+        self.layouts[phase.index()]
+            .point(point)
+            .acceleration(&Trig::new(q), qd, qdd)
+    }
+
+    /// Height of the left heel above the floor (m): the LHS event function.
+    pub fn left_heel_height(&self, phase: Phase, q: &Q, s: f64) -> f64 {
+        self.point(phase, Point::LeftHeel, q, s).y
+    }
+
+    /// Energy (J). `s` is used in Phase 1 only.
+    pub fn energy(&self, phase: Phase, q: &Q, qd: &Q, s: f64) -> Energy {
+        let trig = Trig::new(q);
+        let layout = &self.layouts[phase.index()];
+        let a = self.mass_matrix_trig(phase, &trig);
+        let kinetic = 0.5 * qd.dot(&(a * qd));
+        let gravitational = Point::SEGMENT_CG
+            .iter()
+            .zip(layout.masses.iter())
+            .map(|(pt, m)| m * self.params.gravity * layout.point(*pt).position(&trig, s).y)
+            .sum();
+        let spring = match &layout.hip_gap {
+            Some(gap) => 0.5 * self.params.hip_stiffness * gap.position(&trig, s).norm_squared(),
+            None => 0.0,
+        };
+        // In Phase 3 row and column 1 of [a_ij] are zero, so θ̇1 drops out by itself.
+        Energy {
+            kinetic,
+            gravitational,
+            spring,
+        }
+    }
+
+    /// Power of the joint moments `Σ_joints M (θ̇_distal − θ̇_proximal)` (W).
+    pub fn moment_power(&self, phase: Phase, qd: &Q, moments: &Moments) -> f64 {
+        self.moment_forces(phase, moments).dot(qd)
+    }
+
+    /// Power of the hip damper `−f |Δ̇|²` (W, ≤ 0); zero outside Phase 1.
+    pub fn damper_power(&self, phase: Phase, q: &Q, qd: &Q, s: f64) -> f64 {
+        if !phase.has_hip_spring() {
+            return 0.0;
+        }
+        let (_, gap_rate) = self.hip_gap(q, qd, s);
+        -self.params.hip_damping * gap_rate.norm_squared()
+    }
+
+    /// `Σ_b m_b (a_b + g ŷ)` over the given segments: the external force they need (N).
+    fn required_force(&self, phase: Phase, segments: &[usize], trig: &Trig, qd: &Q, qdd: &Q) -> Vec2 {
+        let layout = &self.layouts[phase.index()];
+        let g = Vec2::new(0.0, self.params.gravity);
+        segments
+            .iter()
+            .map(|&j| {
+                let a = layout.point(Point::SEGMENT_CG[j]).acceleration(trig, qd, qdd);
+                layout.masses[j] * (a + g)
+            })
+            .sum()
+    }
+
+    /// Floor reactions from Newton's second law on the segments each contact carries
+    /// (the paper's LTO criterion uses the left one: "the vertical reaction force on the left
+    /// toe depends on the vertical accelerations of the four segments connected to the left
+    /// toe …, the gravitational forces on these segments, and the vertical force of the
+    /// spring-damper"). Needs θ̈ from [`Self::accelerations`].
+    pub fn floor_reactions(&self, phase: Phase, q: &Q, qd: &Q, qdd: &Q, s: f64) -> FloorReactions {
+        let trig = Trig::new(q);
+        const RIGHT: [usize; 3] = [seg::RIGHT_FOOT, seg::RIGHT_SHANK, seg::RIGHT_THIGH];
+        const LEFT: [usize; 4] = [seg::HAT, seg::LEFT_THIGH, seg::LEFT_SHANK, seg::LEFT_FOOT];
+        const ALL: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
+        if phase == Phase::DoubleSupport {
+            let (gap, gap_rate) = self.hip_gap_trig(&trig, qd, s);
+            let on_left_hip =
+                self.params.hip_stiffness * gap + self.params.hip_damping * gap_rate;
+            FloorReactions {
+                right: self.required_force(phase, &RIGHT, &trig, qd, qdd) + on_left_hip,
+                left: Some(self.required_force(phase, &LEFT, &trig, qd, qdd) - on_left_hip),
+            }
+        } else {
+            FloorReactions {
+                right: self.required_force(phase, &ALL, &trig, qd, qdd),
+                left: None,
+            }
+        }
+    }
+
+    /// Phase 3: force of the right foot on the right shank at the ankle (N), from the
+    /// accelerations of and gravity on the six segments the ankle carries.
+    pub fn right_ankle_reaction(&self, q: &Q, qd: &Q, qdd: &Q) -> Vec2 {
+        let trig = Trig::new(q);
+        self.required_force(Phase::FootFlat, &[1, 2, 3, 4, 5, 6], &trig, qd, qdd)
+    }
+
+    /// Phase 3: net moment on the fixed right foot about its toe from everything but the
+    /// floor (N·m, CCW positive): the ankle reaction, the ankle moment `M_ra` and the foot's
+    /// weight. Positive presses the heel into the floor; RHO is when it falls through zero
+    /// ("as soon as this moment changes sign to lift the heel, Phase 3 ends"). The heel's
+    /// share of the floor load is this moment divided by the heel–toe length.
+    pub fn right_foot_moment_about_toe(&self, q: &Q, qd: &Q, qdd: &Q, moments: &Moments) -> f64 {
+        let on_foot_from_shank = -self.right_ankle_reaction(q, qd, qdd);
+        let weight = Vec2::new(0.0, -self.params.foot_mass * self.params.gravity);
+        let toe = self.foot.toe;
+        let r_ankle = self.foot.ankle - toe;
+        let r_cg = self.foot.cg - toe;
+        cross(r_ankle, on_foot_from_shank) + cross(r_cg, weight) + moments[0]
+    }
+
+    /// Angular momentum about `about` (kg·m²/s): Σ m r × v + Σ I θ̇.
+    pub fn angular_momentum(&self, phase: Phase, q: &Q, qd: &Q, s: f64, about: Vec2) -> f64 {
+        let trig = Trig::new(q);
+        let layout = &self.layouts[phase.index()];
+        (0..N_SEG)
+            .map(|j| {
+                let cg = layout.point(Point::SEGMENT_CG[j]);
+                let r = cg.position(&trig, s) - about;
+                layout.masses[j] * cross(r, cg.velocity(&trig, qd)) + layout.inertias[j] * qd[j]
+            })
+            .sum()
+    }
+
+    /// Centre of mass of the whole body (m).
+    pub fn centre_of_mass(&self, phase: Phase, q: &Q, s: f64) -> Vec2 {
+        let trig = Trig::new(q);
+        let layout = &self.layouts[phase.index()];
+        let total: f64 = layout.masses.iter().sum();
+        (0..N_SEG)
+            .map(|j| layout.masses[j] * layout.point(Point::SEGMENT_CG[j]).position(&trig, s))
+            .sum::<Vec2>()
+            / total
+    }
+
+    /// `∂p/∂θ` of one point (2 × 7, m/rad).
+    pub fn point_jacobian(&self, phase: Phase, point: Point, q: &Q) -> Matrix<2, N_SEG> {
+        let trig = Trig::new(q);
+        let map = self.layouts[phase.index()].point(point);
+        let mut jac = Matrix::<2, N_SEG>::zeros();
+        for j in 0..N_SEG {
+            jac.set_column(j, &map.partial(&trig, j));
+        }
+        jac
+    }
+}
+
+/// 2-D cross product `a × b`.
+#[inline]
+pub fn cross(a: Vec2, b: Vec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Solve `a x = b` following the phase's structure (see [`OnyshkoWinter::accelerations`]).
+fn solve_phase(phase: Phase, a: &Matrix7, b: &Q) -> Result<Q> {
+    let singular = || GaitError::SingularMassMatrix {
+        t: 0.0,
+        phase: phase.to_string(),
+    };
+    let mut x = Q::zeros();
+    match phase {
+        Phase::DoubleSupport => {
+            let right = solve_block::<3>(a, b, 0).ok_or_else(singular)?;
+            let left = solve_block::<4>(a, b, 3).ok_or_else(singular)?;
+            x.fixed_rows_mut::<3>(0).copy_from(&right);
+            x.fixed_rows_mut::<4>(3).copy_from(&left);
+        }
+        Phase::FootFlat => {
+            let rest = solve_block::<6>(a, b, 1).ok_or_else(singular)?;
+            x.fixed_rows_mut::<6>(1).copy_from(&rest);
+        }
+        Phase::HeelPivot | Phase::ToePivot => {
+            x = solve_block::<7>(a, b, 0).ok_or_else(singular)?;
+        }
+    }
+    Ok(x)
+}
+
+/// Cholesky solve of the `N × N` diagonal block starting at `start`.
+#[inline]
+fn solve_block<const N: usize>(a: &Matrix7, b: &Q, start: usize) -> Option<Vector<N>> {
+    let block: Matrix<N, N> = a.fixed_view::<N, N>(start, start).into_owned();
+    let rhs: Vector<N> = b.fixed_rows::<N>(start).into_owned();
+    Cholesky::new(block).map(|c| c.solve(&rhs))
+}
