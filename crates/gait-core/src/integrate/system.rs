@@ -1,0 +1,44 @@
+//! The right-hand side y' = f(t, y) that every integrator steps.
+
+use crate::math::Vector;
+use crate::Result;
+
+/// A first-order system y' = f(t, y) with a fixed state size `N`.
+///
+/// For the gait models `y = [q, qd]` (size `2·nq`) and `f` solves the mass-matrix system
+/// `M(q) qdd = b(q, qd, tau)`; that solve may fail, so `rhs` is fallible. An `Err` stops the
+/// step and is returned unchanged by [`Integrator::step`](super::Integrator::step).
+///
+/// Closures `FnMut(f64, &Vector<N>, &mut Vector<N>) -> Result<()>` implement this trait.
+///
+/// ```
+/// use gait_core::integrate::OdeSystem;
+/// use gait_core::math::Vector;
+///
+/// // Harmonic oscillator x'' = -x as y = [x, v].
+/// let mut sys = |_t: f64, y: &Vector<2>, dydt: &mut Vector<2>| {
+///     *dydt = Vector::<2>::new(y[1], -y[0]);
+///     Ok(())
+/// };
+/// let mut dydt = Vector::<2>::zeros();
+/// sys.rhs(0.0, &Vector::<2>::new(1.0, 0.0), &mut dydt)?;
+/// assert_eq!(dydt, Vector::<2>::new(0.0, -1.0));
+/// # Ok::<(), gait_core::GaitError>(())
+/// ```
+pub trait OdeSystem<const N: usize> {
+    /// Writes f(t, y) into `dydt` (size `N`).
+    ///
+    /// # Errors
+    /// Whatever the model reports, e.g. [`GaitError::SingularMassMatrix`](crate::GaitError::SingularMassMatrix).
+    fn rhs(&mut self, t: f64, y: &Vector<N>, dydt: &mut Vector<N>) -> Result<()>;
+}
+
+impl<F, const N: usize> OdeSystem<N> for F
+where
+    F: FnMut(f64, &Vector<N>, &mut Vector<N>) -> Result<()>,
+{
+    #[inline]
+    fn rhs(&mut self, t: f64, y: &Vector<N>, dydt: &mut Vector<N>) -> Result<()> {
+        self(t, y, dydt)
+    }
+}

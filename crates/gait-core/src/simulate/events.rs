@@ -1,0 +1,173 @@
+//! Event functions of the step (Onyshko & Winter 1980, "Implementation"), each a zero
+//! crossing located on the dense output.
+//!
+//! | event | g(t, y) | crossing | watched in | effect |
+//! |---|---|---|---|---|
+//! | LTO | vertical floor reaction at the left toe | falling | 1 | → Phase 2 |
+//! | RFF | right foot angle from flat, θ1 − β | falling | 1, 2 | → Phase 3 (from 1: deferred to LTO) |
+//! | RHO | net moment on the fixed right foot about the toe | falling | 3 | → Phase 4 |
+//! | LHS | left heel height | falling | 2, 3, 4 | step completed |
+//! | FALL | HAT tilt, hip height, knee height against limits | — | all | step ends, fell |
+//! | diagnostics | vertical reaction at a right-foot pin; swing toe height | falling | all / 2–4 | reported |
+//!
+//! The paper checks "every integration interval"; here the sign change found at the end of a
+//! step is then located by the root finder to the event tolerance (default 1e-12 s).
+//! RFF is watched in Phase 1 too, so that a foot that goes flat before the left toe leaves is
+//! not missed: it is reported at once and the Phase 3 contact is taken at LTO.
+
+use serde::{Deserialize, Serialize};
+
+use super::options::FallCriteria;
+use super::system::{PhaseSystem, State, NY};
+use crate::integrate::{Direction, Event, EventFunction};
+use crate::onyshko_winter::{Phase, Point};
+use crate::Result;
+
+/// What an event is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum EventKind {
+    /// Left toe off: end of Phase 1.
+    #[serde(rename = "LTO")]
+    LeftToeOff,
+    /// Right foot flat: end of Phase 2.
+    #[serde(rename = "RFF")]
+    RightFootFlat,
+    /// Right heel off: end of Phase 3.
+    #[serde(rename = "RHO")]
+    RightHeelOff,
+    /// Left heel strike: end of the step.
+    #[serde(rename = "LHS")]
+    LeftHeelStrike,
+    /// HAT tilted past the limit.
+    #[serde(rename = "FALL_HAT_TILT")]
+    FallHatTilt,
+    /// Hip below the height limit.
+    #[serde(rename = "FALL_HIP_LOW")]
+    FallHipLow,
+    /// A knee below the floor.
+    #[serde(rename = "FALL_KNEE_BELOW_FLOOR")]
+    FallKneeBelowFloor,
+    /// The vertical floor reaction at a right-foot pin became negative (the floor would
+    /// have to pull).
+    #[serde(rename = "RIGHT_REACTION_NEGATIVE")]
+    RightReactionNegative,
+    /// The swinging left toe went below the floor (toe scuff; the model has no contact there).
+    #[serde(rename = "LEFT_TOE_BELOW_FLOOR")]
+    LeftToeBelowFloor,
+}
+
+impl EventKind {
+    /// Short name: `LTO`, `RFF`, `RHO`, `LHS`, `FALL_…`, diagnostics.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::LeftToeOff => "LTO",
+            EventKind::RightFootFlat => "RFF",
+            EventKind::RightHeelOff => "RHO",
+            EventKind::LeftHeelStrike => "LHS",
+            EventKind::FallHatTilt => "FALL_HAT_TILT",
+            EventKind::FallHipLow => "FALL_HIP_LOW",
+            EventKind::FallKneeBelowFloor => "FALL_KNEE_BELOW_FLOOR",
+            EventKind::RightReactionNegative => "RIGHT_REACTION_NEGATIVE",
+            EventKind::LeftToeBelowFloor => "LEFT_TOE_BELOW_FLOOR",
+        }
+    }
+
+    /// True for the FALL events.
+    pub fn is_fall(self) -> bool {
+        matches!(
+            self,
+            EventKind::FallHatTilt | EventKind::FallHipLow | EventKind::FallKneeBelowFloor
+        )
+    }
+
+    /// True for the contact diagnostics.
+    pub fn is_diagnostic(self) -> bool {
+        matches!(
+            self,
+            EventKind::RightReactionNegative | EventKind::LeftToeBelowFloor
+        )
+    }
+}
+
+/// An event function of the step: evaluates g for its kind at `(t, y)`.
+#[derive(Clone, Copy, Debug)]
+pub struct Watch {
+    /// What it watches.
+    pub kind: EventKind,
+    /// Fall limits (for the FALL kinds).
+    pub fall: FallCriteria,
+}
+
+impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
+    fn value(&mut self, t: f64, y: &State, sys: &mut PhaseSystem<'a>) -> Result<f64> {
+        let (q, qd) = super::system::split(y);
+        let model = sys.model;
+        let phase = sys.phase;
+        Ok(match self.kind {
+            EventKind::LeftToeOff => {
+                let (q, qd, qdd) = sys.kinematics(t, y)?;
+                model
+                    .floor_reactions(phase, &q, &qd, &qdd, sys.s)
+                    .left
+                    .map_or(0.0, |f| f.y)
+            }
+            EventKind::RightFootFlat => q[0] - model.params().beta,
+            EventKind::RightHeelOff => {
+                let (q, qd, qdd) = sys.kinematics(t, y)?;
+                model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t))
+            }
+            EventKind::LeftHeelStrike => model.left_heel_height(phase, &q, sys.s),
+            EventKind::FallHatTilt => {
+                self.fall.max_hat_tilt - (q[3] - std::f64::consts::FRAC_PI_2).abs()
+            }
+            EventKind::FallHipLow => {
+                model.point(phase, Point::RightHip, &q, sys.s).y - self.fall.min_hip_height
+            }
+            EventKind::FallKneeBelowFloor => {
+                let r = model.point(phase, Point::RightKnee, &q, sys.s).y;
+                let l = model.point(phase, Point::LeftKnee, &q, sys.s).y;
+                r.min(l)
+            }
+            EventKind::RightReactionNegative => {
+                let (q, qd, qdd) = sys.kinematics(t, y)?;
+                let _ = qd;
+                model.floor_reactions(phase, &q, &qd, &qdd, sys.s).right.y
+            }
+            EventKind::LeftToeBelowFloor => {
+                let _ = qd;
+                model.point(phase, Point::LeftToe, &q, sys.s).y
+            }
+        })
+    }
+}
+
+/// The events watched in `phase`, in priority order (earlier wins a tie).
+pub fn watched(phase: Phase, fall: FallCriteria, strict_contacts: bool) -> Vec<Event<Watch, NY>> {
+    let mut kinds = match phase {
+        Phase::DoubleSupport => vec![EventKind::LeftToeOff, EventKind::RightFootFlat],
+        Phase::HeelPivot => vec![EventKind::RightFootFlat, EventKind::LeftHeelStrike],
+        Phase::FootFlat => vec![EventKind::RightHeelOff, EventKind::LeftHeelStrike],
+        Phase::ToePivot => vec![EventKind::LeftHeelStrike],
+    };
+    kinds.extend([EventKind::FallHatTilt, EventKind::FallHipLow]);
+    if fall.knee_below_floor {
+        kinds.push(EventKind::FallKneeBelowFloor);
+    }
+    kinds.push(EventKind::RightReactionNegative);
+    if phase != Phase::DoubleSupport {
+        kinds.push(EventKind::LeftToeBelowFloor);
+    }
+    kinds
+        .into_iter()
+        .map(|kind| {
+            let watch = Watch { kind, fall };
+            let terminal = !(kind.is_diagnostic() && !strict_contacts)
+                && !(phase == Phase::DoubleSupport && kind == EventKind::RightFootFlat);
+            if terminal {
+                Event::terminal(watch, Direction::Falling)
+            } else {
+                Event::new(watch, Direction::Falling)
+            }
+        })
+        .collect()
+}

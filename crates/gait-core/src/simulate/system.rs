@@ -1,0 +1,79 @@
+//! One phase of the 7-segment model as a first-order ODE for the integrators.
+
+use crate::integrate::OdeSystem;
+use crate::math::Vector;
+use crate::onyshko_winter::{Moments, OnyshkoWinter, Phase, Q};
+use crate::schedule::MomentSchedule;
+use crate::Result;
+
+/// State size: `y = [θ1…θ7, θ̇1…θ̇7]`.
+pub const NY: usize = 14;
+/// The state vector.
+pub type State = Vector<NY>;
+
+/// Split a state into (θ, θ̇).
+#[inline]
+pub fn split(y: &State) -> (Q, Q) {
+    (y.fixed_rows::<7>(0).into_owned(), y.fixed_rows::<7>(7).into_owned())
+}
+
+/// Join (θ, θ̇) into a state.
+#[inline]
+pub fn join(q: &Q, qd: &Q) -> State {
+    let mut y = State::zeros();
+    y.fixed_rows_mut::<7>(0).copy_from(q);
+    y.fixed_rows_mut::<7>(7).copy_from(qd);
+    y
+}
+
+/// One phase: `y' = [θ̇, θ̈(θ, θ̇, M(t))]`; in Phase 3 θ̇1 is held at zero.
+#[derive(Clone, Copy)]
+pub struct PhaseSystem<'a> {
+    /// The model.
+    pub model: &'a OnyshkoWinter,
+    /// The joint moments.
+    pub schedule: &'a MomentSchedule,
+    /// The phase.
+    pub phase: Phase,
+    /// When the phase began (s).
+    pub phase_start: f64,
+    /// Phase 1 left-toe offset S (m).
+    pub s: f64,
+}
+
+impl PhaseSystem<'_> {
+    /// The joint moments at `t`.
+    #[inline]
+    pub fn moments(&self, t: f64) -> Moments {
+        self.schedule.at(t, self.phase, self.phase_start)
+    }
+
+    /// θ, θ̇ (θ̇1 = 0 in Phase 3) and θ̈ at `(t, y)`.
+    #[inline]
+    pub fn kinematics(&self, t: f64, y: &State) -> Result<(Q, Q, Q)> {
+        let (q, mut qd) = split(y);
+        if self.phase == Phase::FootFlat {
+            qd[0] = 0.0;
+        }
+        let qdd = self
+            .model
+            .accelerations(self.phase, &q, &qd, &self.moments(t), self.s)
+            .map_err(|e| match e {
+                crate::GaitError::SingularMassMatrix { phase, .. } => {
+                    crate::GaitError::SingularMassMatrix { t, phase }
+                }
+                other => other,
+            })?;
+        Ok((q, qd, qdd))
+    }
+}
+
+impl OdeSystem<NY> for PhaseSystem<'_> {
+    #[inline]
+    fn rhs(&mut self, t: f64, y: &State, dydt: &mut State) -> Result<()> {
+        let (_, qd, qdd) = self.kinematics(t, y)?;
+        dydt.fixed_rows_mut::<7>(0).copy_from(&qd);
+        dydt.fixed_rows_mut::<7>(7).copy_from(&qdd);
+        Ok(())
+    }
+}

@@ -1,0 +1,254 @@
+//! Tests of the hybrid step simulation.
+
+use super::system::{join, split};
+use super::*;
+use crate::onyshko_winter::fixtures::{double_support_s, SplitMix};
+use crate::onyshko_winter::{cross, OnyshkoWinter, Phase, Point, Q};
+use crate::schedule::MomentSchedule;
+
+fn constant(m: [f64; 6]) -> MomentSchedule {
+    MomentSchedule::Constant { moments: m }
+}
+
+fn start() -> (OnyshkoWinter, InitialState) {
+    let model = OnyshkoWinter::table_a1();
+    let (q, s) = double_support_s(&model);
+    let init = InitialState {
+        phase: Phase::DoubleSupport,
+        theta: q.into(),
+        omega: [0.0; 7],
+        s,
+        t0: 0.0,
+    };
+    (model, init)
+}
+
+/// The RFF impact conserves the angular momentum of the six upper segments about the right
+/// ankle (the impulse acts on the foot, which the ankle joins to them) and cannot add energy.
+#[test]
+fn rff_impact_conserves_ankle_momentum_and_dissipates() {
+    let model = OnyshkoWinter::table_a1();
+    let mut rng = SplitMix(21);
+    for _ in 0..50 {
+        let (mut q, qd) = rng.state(0.2, 2.0);
+        q[0] = model.params().beta;
+        let y = join(&q, &qd);
+        let after = transitions::right_foot_flat(&model, &y, ImpactModel::Momentum).unwrap();
+        let (q2, qd2) = split(&after);
+        assert_eq!(qd2[0], 0.0);
+        let ankle = model.foot().ankle;
+        // Segments 2–7 about the ankle, computed from positions and velocities.
+        let upper = |phase: Phase, q: &Q, qd: &Q| -> f64 {
+            let layout = model.layout(phase);
+            (1..7)
+                .map(|j| {
+                    let p = Point::SEGMENT_CG[j];
+                    let r = model.point(phase, p, q, 0.0) - ankle;
+                    let v = model.point_velocity(phase, p, q, qd);
+                    layout.masses[j] * cross(r, v) + layout.inertias[j] * qd[j]
+                })
+                .sum()
+        };
+        let before = upper(Phase::HeelPivot, &q, &qd);
+        let after_h = upper(Phase::FootFlat, &q2, &qd2);
+        assert!((before - after_h).abs() < 1e-10 * (1.0 + before.abs()), "{before} vs {after_h}");
+        let e_before = model.energy(Phase::HeelPivot, &q, &qd, 0.0).kinetic;
+        let e_after = model.energy(Phase::FootFlat, &q2, &qd2, 0.0).kinetic;
+        assert!(e_after <= e_before + 1e-12, "impact added energy: {e_before} → {e_after}");
+    }
+}
+
+/// Euler at the paper's scheme: the first recorded step is y0 + h f(y0), hand-computed from
+/// the model's accelerations.
+#[test]
+fn euler_reproduces_the_papers_scheme() {
+    let (model, mut init) = start();
+    init.omega = [0.5, -0.5, 0.2, 0.0, 0.1, 0.3, -0.2];
+    let schedule = constant([-5.0, 10.0, -8.0, 6.0, 4.0, -40.0]);
+    let h = 1e-3;
+    let options = SimOptions {
+        integrator: IntegratorChoice::Euler { h },
+        recording: Recording::Steps,
+        t_max: 0.01,
+        ..SimOptions::default()
+    };
+    let result = simulate(&model, &schedule, &init, &options).unwrap();
+    let q0 = Q::from(init.theta);
+    let qd0 = Q::from(init.omega);
+    let qdd0 = model
+        .accelerations(Phase::DoubleSupport, &q0, &qd0, &schedule.at(0.0, Phase::DoubleSupport, 0.0), init.s)
+        .unwrap();
+    let s1 = result.trajectory.samples[1];
+    assert_eq!(s1.t, h);
+    let (q1, qd1) = split(&s1.y);
+    assert!((q1 - (q0 + h * qd0)).amax() < 1e-15);
+    assert!((qd1 - (qd0 + h * qdd0)).amax() < 1e-12);
+}
+
+/// Bad options are errors naming the field; a collapse is a status, never a panic.
+#[test]
+fn bad_options_and_failures() {
+    let (model, init) = start();
+    let zero = constant([0.0; 6]);
+    let bad = SimOptions {
+        integrator: IntegratorChoice::Rk4 { h: 0.0 },
+        ..SimOptions::default()
+    };
+    let msg = simulate(&model, &zero, &init, &bad).unwrap_err().to_string();
+    assert!(msg.contains("`h`"), "{msg}");
+    let bad = SimOptions {
+        t_max: -1.0,
+        ..SimOptions::default()
+    };
+    assert!(simulate(&model, &zero, &init, &bad).unwrap_err().to_string().contains("t_max"));
+    let mut nan = init;
+    nan.theta[2] = f64::NAN;
+    assert!(simulate(&model, &zero, &nan, &SimOptions::default())
+        .unwrap_err()
+        .to_string()
+        .contains("theta[2]"));
+    // No moments: the body collapses and the step does not complete.
+    let result = simulate(&model, &zero, &init, &SimOptions::default()).unwrap();
+    assert!(matches!(result.summary.status, Status::Fell { .. }), "{:?}", result.summary.status);
+    // Huge moments: whatever happens is a status.
+    let wild = constant([1e6, -1e6, 1e6, -1e6, 1e6, -1e6]);
+    let result = simulate(&model, &wild, &init, &SimOptions::default()).unwrap();
+    assert_ne!(result.summary.status, Status::Completed);
+}
+
+/// Consistency helper: both hips together and moving together afterwards, by a small change.
+#[test]
+fn consistency_helper_closes_the_hips() {
+    let model = OnyshkoWinter::table_a1();
+    let (q, _) = double_support_s(&model);
+    let mut rng = SplitMix(2);
+    let dq = Q::from_fn(|_, _| rng.uniform(-0.01, 0.01));
+    let qd = Q::from_fn(|_, _| rng.uniform(-1.0, 1.0));
+    let (q2, qd2, s, report) = make_consistent(&model, &(q + dq), &qd).unwrap();
+    assert!(report.residual.0 < 1e-12 && report.residual.1 < 1e-12, "{report:?}");
+    // The change is at most the perturbation we made (the minimum-norm correction).
+    assert!(report.max_delta_theta < 0.02, "{report:?}");
+    let gap = model.point(Phase::DoubleSupport, Point::RightHip, &q2, s)
+        - model.point(Phase::DoubleSupport, Point::LeftHip, &q2, s);
+    assert!(gap.norm() < 1e-12);
+    let (_, rate) = model.hip_gap(&q2, &qd2, s);
+    assert!(rate.norm() < 1e-12);
+}
+
+/// A synthetic step that goes through all four transitions LTO → RFF → RHO → LHS in
+/// ≈ 0.28 s: constant joint moments and initial velocities found once by a seeded random
+/// search (inputs, not results: every figure the tests check is computed).
+fn synthetic_step() -> (OnyshkoWinter, MomentSchedule, InitialState) {
+    let model = OnyshkoWinter::table_a1();
+    let (q, _) = double_support_s(&model);
+    let omega = Q::from([
+        -0.23534288047793428,
+        -2.9042849092855096,
+        -0.337282529266111,
+        0.0,
+        -0.7742831040865981,
+        -0.17096481511493966,
+        -1.3668486824985138,
+    ]);
+    let (q, qd, s, _) = make_consistent(&model, &q, &omega).unwrap();
+    let schedule = constant([
+        -11.123446761605926,
+        -39.42806476725988,
+        52.15282844653234,
+        -32.21546285229755,
+        31.962378007404112,
+        -44.879247216981554,
+    ]);
+    let init = InitialState {
+        phase: Phase::DoubleSupport,
+        theta: q.into(),
+        omega: qd.into(),
+        s,
+        t0: 0.0,
+    };
+    (model, schedule, init)
+}
+
+fn transition_times(model: &OnyshkoWinter, schedule: &MomentSchedule, init: &InitialState, integrator: IntegratorChoice) -> Vec<f64> {
+    let options = SimOptions {
+        integrator,
+        recording: Recording::None,
+        ..SimOptions::default()
+    };
+    let result = simulate(model, schedule, init, &options).unwrap();
+    assert_eq!(result.summary.status, Status::Completed);
+    let names: Vec<&str> = result
+        .summary
+        .events
+        .iter()
+        .filter(|e| !e.kind.is_diagnostic())
+        .map(|e| e.name.as_str())
+        .collect();
+    assert_eq!(names, ["LTO", "RFF", "RHO", "LHS"], "{integrator:?}");
+    result
+        .summary
+        .events
+        .iter()
+        .filter(|e| !e.kind.is_diagnostic())
+        .map(|e| e.t)
+        .collect()
+}
+
+fn reference_times() -> Vec<f64> {
+    let (model, schedule, init) = synthetic_step();
+    transition_times(&model, &schedule, &init, IntegratorChoice::Dopri5Fixed { h: 2e-5 })
+}
+
+fn max_error(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// RK4 converges at order 4 through all transitions: halving h divides the worst event-time
+/// error by ≈ 16. Accepted range 11–22: event times mix the step's error with the cubic
+/// Hermite interpolant's O(h⁴), and the stiff Phase 1 hip-spring mode (ω ≈ 300 rad/s, hω ≈
+/// 0.06 at h = 2e-4) keeps the largest step slightly pre-asymptotic (measured ≈ 20 → 17).
+/// The reference is fixed-step DOPRI5 at h = 2e-5 (error ≈ 1e-15 s).
+#[test]
+fn rk4_event_times_converge_at_order_four() {
+    let (model, schedule, init) = synthetic_step();
+    let reference = reference_times();
+    let errors: Vec<f64> = [2e-4, 1e-4, 5e-5]
+        .iter()
+        .map(|&h| max_error(&transition_times(&model, &schedule, &init, IntegratorChoice::Rk4 { h }), &reference))
+        .collect();
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((11.0..22.0).contains(&ratio), "RK4 error ratios: {errors:?}");
+    }
+}
+
+/// Dormand–Prince at a fixed step converges at order ≥ 5 through all transitions: each
+/// halving of h divides the worst event-time error by more than 25 (measured 280 and 122 at
+/// h = 1e-3 → 5e-4 → 2.5e-4, above the asymptotic 32: the error is dominated by the Phase 4
+/// toe-pivot foot mode, pre-asymptotic at these steps; below 1.25e-4 it reaches the 1e-12 s
+/// event tolerance). With error control the event-time error follows the tolerance.
+#[test]
+fn dopri5_converges_at_order_five_and_with_tolerance() {
+    let (model, schedule, init) = synthetic_step();
+    let reference = reference_times();
+    let errors: Vec<f64> = [1e-3, 5e-4, 2.5e-4]
+        .iter()
+        .map(|&h| max_error(&transition_times(&model, &schedule, &init, IntegratorChoice::Dopri5Fixed { h }), &reference))
+        .collect();
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!(ratio > 25.0, "DOPRI5 fixed-step error ratios: {errors:?}");
+    }
+    let adaptive: Vec<f64> = [1e-6, 1e-8, 1e-10]
+        .iter()
+        .map(|&tol| {
+            max_error(
+                &transition_times(&model, &schedule, &init, IntegratorChoice::Dopri5 { rtol: tol, atol: tol * 1e-2, h_max: 5e-3 }),
+                &reference,
+            )
+        })
+        .collect();
+    // 100× tighter tolerance: at least 20× smaller error, and below 1e-9 s at rtol 1e-10.
+    assert!(adaptive[0] / adaptive[1] > 20.0 && adaptive[1] / adaptive[2] > 20.0, "{adaptive:?}");
+    assert!(adaptive[2] < 1e-9, "{adaptive:?}");
+}
