@@ -1,1 +1,43 @@
-//! Python bindings.
+//! Python bindings for gait-core: the extension module `gaitdyn._core`, re-exported by the
+//! pure-Python package `gaitdyn` (`python/gaitdyn/__init__.py`).
+//!
+//! | file | holds |
+//! |---|---|
+//! | `errors.rs` | `GaitError` hierarchy, `GaitError` → Python exception, panic guard |
+//! | `convert.rs` | argument checks and conversions (numpy ⇄ nalgebra) |
+//! | `model.rs` | `OnyshkoWinter` |
+//!
+//! No physics here: each binding converts, calls gait-core and converts back.
+
+mod convert;
+mod errors;
+mod model;
+
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+/// Raise a Rust panic inside a guarded entry point (tests check that it arrives as
+/// `gaitdyn.GaitError`, not as pyo3's `PanicException`).
+#[pyfunction]
+fn _panic_for_tests(message: &str) -> PyResult<()> {
+    errors::guard(|| panic!("{message}"))
+}
+
+/// The extension module `gaitdyn._core`.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<model::PyOnyshkoWinter>()?;
+    m.add("GaitError", py.get_type::<errors::GaitError>())?;
+    m.add("GaitValueError", errors::gait_value_error(py)?)?;
+    m.add("GaitOSError", errors::gait_os_error(py)?)?;
+    m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
+    m.add("MOMENT_NAMES", PyTuple::new(py, model::MOMENTS)?)?;
+    m.add("POINT_NAMES", PyTuple::new(py, model::point_names())?)?;
+    let params = gait_core::onyshko_winter::Params::default();
+    let names: Vec<&str> = params.entries().iter().map(|(name, _)| *name).collect();
+    m.add("PARAM_NAMES", PyTuple::new(py, names)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
+    Ok(())
+}

@@ -16,6 +16,8 @@
 
 pub mod consistency;
 pub mod events;
+#[doc(hidden)]
+pub mod fixtures;
 pub mod options;
 pub mod simulator;
 pub mod system;

@@ -186,6 +186,9 @@ pub struct SimOptions {
     pub recording: Recording,
     /// Integrator steps allowed per phase. Default 1 000 000.
     pub max_steps: u64,
+    /// Track the peak vertical floor reaction at every step end (one extra evaluation per
+    /// step when the events do not need one). Default true.
+    pub track_peak_grf: bool,
     /// Diagnostic events (negative vertical reaction at a pin, swing toe below the floor)
     /// end the step with [`super::Status::Fell`] when true. Default false (reported only).
     pub strict_contacts: bool,
@@ -201,6 +204,7 @@ impl Default for SimOptions {
             fall: FallCriteria::default(),
             recording: Recording::default(),
             max_steps: 1_000_000,
+            track_peak_grf: true,
             strict_contacts: false,
         }
     }

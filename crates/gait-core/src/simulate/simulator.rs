@@ -121,17 +121,11 @@ fn run<I: Integrator<NY>>(
     let status = 'outer: loop {
         let mut watch = watched(phase, options.fall, options.strict_contacts);
         let kinds: Vec<EventKind> = watch.iter().map(|e| e.g.kind).collect();
-        let mut sys = PhaseSystem {
-            model,
-            schedule,
-            phase,
-            phase_start,
-            s,
-        };
+        let mut sys = PhaseSystem::new(model, schedule, phase, phase_start, s);
         if phase == Phase::FootFlat {
             y[7] = 0.0;
         }
-        let observer_sys = sys;
+        let observer_sys = sys.clone();
         if options.recording != Recording::None {
             trajectory.samples.push(Sample {
                 t,
@@ -165,10 +159,11 @@ fn run<I: Integrator<NY>>(
                     t_new,
                 } => {
                     if let Ok(y_new) = solver.interpolate(t_new) {
-                        if let Ok((q, qd, qdd)) = observer_sys.kinematics(t_new, &y_new) {
-                            let r = model.floor_reactions(phase, &q, &qd, &qdd, s);
-                            let fy = r.right.y + r.left.map_or(0.0, |l| l.y);
-                            peak_grf = peak_grf.max(fy);
+                        if options.track_peak_grf {
+                            if let Ok((q, qd, qdd)) = observer_sys.kinematics(t_new, &y_new) {
+                                let r = model.floor_reactions(phase, &q, &qd, &qdd, s);
+                                peak_grf = peak_grf.max(r.right.y + r.left.map_or(0.0, |l| l.y));
+                            }
                         }
                         match options.recording {
                             Recording::None => {}
@@ -289,13 +284,7 @@ fn run<I: Integrator<NY>>(
                 }
                 // A heel-off moment already negative at RFF: heel off at once.
                 if phase == Phase::FootFlat {
-                    let sys = PhaseSystem {
-                        model,
-                        schedule,
-                        phase,
-                        phase_start,
-                        s,
-                    };
+                    let sys = PhaseSystem::new(model, schedule, phase, phase_start, s);
                     if let Ok((q, qd, qdd)) = sys.kinematics(t, &y) {
                         let m_toe = model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t));
                         if m_toe < 0.0 {

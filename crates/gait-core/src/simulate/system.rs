@@ -1,5 +1,7 @@
 //! One phase of the 7-segment model as a first-order ODE for the integrators.
 
+use std::cell::Cell;
+
 use crate::integrate::OdeSystem;
 use crate::math::Vector;
 use crate::onyshko_winter::{Moments, OnyshkoWinter, Phase, Q};
@@ -27,7 +29,10 @@ pub fn join(q: &Q, qd: &Q) -> State {
 }
 
 /// One phase: `y' = [θ̇, θ̈(θ, θ̇, M(t))]`; in Phase 3 θ̇1 is held at zero.
-#[derive(Clone, Copy)]
+///
+/// It remembers the last `(t, y) → θ̈` so that event functions evaluated at a step's end
+/// (where DOPRI5 has just evaluated its FSAL stage) do not solve the same system again.
+#[derive(Clone)]
 pub struct PhaseSystem<'a> {
     /// The model.
     pub model: &'a OnyshkoWinter,
@@ -39,9 +44,28 @@ pub struct PhaseSystem<'a> {
     pub phase_start: f64,
     /// Phase 1 left-toe offset S (m).
     pub s: f64,
+    last: Cell<Option<(f64, State, Q)>>,
 }
 
-impl PhaseSystem<'_> {
+impl<'a> PhaseSystem<'a> {
+    /// A phase system.
+    pub fn new(
+        model: &'a OnyshkoWinter,
+        schedule: &'a MomentSchedule,
+        phase: Phase,
+        phase_start: f64,
+        s: f64,
+    ) -> Self {
+        Self {
+            model,
+            schedule,
+            phase,
+            phase_start,
+            s,
+            last: Cell::new(None),
+        }
+    }
+
     /// The joint moments at `t`.
     #[inline]
     pub fn moments(&self, t: f64) -> Moments {
@@ -55,6 +79,11 @@ impl PhaseSystem<'_> {
         if self.phase == Phase::FootFlat {
             qd[0] = 0.0;
         }
+        if let Some((t_last, y_last, qdd)) = self.last.get() {
+            if t_last == t && y_last == *y {
+                return Ok((q, qd, qdd));
+            }
+        }
         let qdd = self
             .model
             .accelerations(self.phase, &q, &qd, &self.moments(t), self.s)
@@ -64,6 +93,7 @@ impl PhaseSystem<'_> {
                 }
                 other => other,
             })?;
+        self.last.set(Some((t, *y, qdd)));
         Ok((q, qd, qdd))
     }
 }

@@ -220,13 +220,7 @@ fn derive(
     s: f64,
     smp: &Sample,
 ) -> Result<Derived> {
-    let sys = PhaseSystem {
-        model,
-        schedule,
-        phase: smp.phase,
-        phase_start: smp.phase_start,
-        s,
-    };
+    let sys = PhaseSystem::new(model, schedule, smp.phase, smp.phase_start, s);
     let (q, qd, qdd) = sys.kinematics(smp.t, &smp.y)?;
     let phase = smp.phase;
     Ok(Derived {

@@ -1,0 +1,234 @@
+//! `gaitdyn.OnyshkoWinter`: thin wrappers over [`gait_core::onyshko_winter::OnyshkoWinter`].
+//!
+//! Every method converts its arguments ([`crate::convert`]), calls gait-core once (twice for
+//! `floor_reactions`, which needs θ̈ first) and converts the result; no physics lives here.
+
+use gait_core::onyshko_winter::{self as ow, Point, MOMENT_NAMES};
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::convert;
+use crate::errors::{guard, IntoPyResult};
+
+/// The 7-segment planar gait model of Onyshko & Winter (1980).
+///
+/// `params` maps Table A1 symbols (`B, C, A, m_f, I_f, alpha, beta, gamma, D, E, m_s, I_s,
+/// F, G, m_t, I_t, H, m_h, I_h, S_k, f, g`) to values in SI units; missing keys keep
+/// Table A1's values.
+#[pyclass(name = "OnyshkoWinter", module = "gaitdyn", frozen)]
+pub(crate) struct PyOnyshkoWinter {
+    inner: ow::OnyshkoWinter,
+}
+
+#[pymethods]
+impl PyOnyshkoWinter {
+    #[new]
+    #[pyo3(signature = (params = None))]
+    fn new(py: Python<'_>, params: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        guard(|| {
+            let params = convert::params(params)?;
+            let inner = ow::OnyshkoWinter::new(params).into_py_result(py)?;
+            Ok(Self { inner })
+        })
+    }
+
+    /// Load parameters from a JSON or TOML file (Table A1 symbols as keys).
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
+        guard(|| {
+            let params = ow::Params::load(&path).into_py_result(py)?;
+            let inner = ow::OnyshkoWinter::new(params).into_py_result(py)?;
+            Ok(Self { inner })
+        })
+    }
+
+    /// The parameters, a new `dict` keyed by Table A1 symbol.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| convert::params_dict(py, self.inner.params()))
+    }
+
+    /// Total body mass W (kg).
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.inner.params().total_mass()
+    }
+
+    /// θ̈ (shape (7,)) from `[a_ij] θ̈ = b`. Phase 3 ignores θ1 and returns θ̈1 = 0.
+    #[pyo3(signature = (phase, theta, omega, moments, *, S = None))]
+    #[allow(non_snake_case)]
+    fn accelerations<'py>(
+        &self,
+        py: Python<'py>,
+        phase: &Bound<'py, PyAny>,
+        theta: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+        moments: &Bound<'py, PyAny>,
+        S: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        guard(|| {
+            let phase = convert::phase(phase)?;
+            let q = convert::q(theta, "theta")?;
+            let qd = convert::q(omega, "omega")?;
+            let m = convert::moments(moments)?;
+            let s = convert::s(py, phase, S)?;
+            let qdd = self
+                .inner
+                .accelerations(phase, &q, &qd, &m, s)
+                .into_py_result(py)?;
+            Ok(convert::array1(py, qdd.as_slice()))
+        })
+    }
+
+    /// The mass matrix `[a_ij]`, shape (7, 7).
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        phase: &Bound<'py, PyAny>,
+        theta: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        guard(|| {
+            let phase = convert::phase(phase)?;
+            let q = convert::q(theta, "theta")?;
+            Ok(convert::matrix7(py, &self.inner.mass_matrix(phase, &q)))
+        })
+    }
+
+    /// Total mechanical energy (J): kinetic + gravitational + hip spring.
+    #[pyo3(signature = (phase, theta, omega, *, S = None))]
+    #[allow(non_snake_case)]
+    fn energy(
+        &self,
+        py: Python<'_>,
+        phase: &Bound<'_, PyAny>,
+        theta: &Bound<'_, PyAny>,
+        omega: &Bound<'_, PyAny>,
+        S: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<f64> {
+        guard(|| Ok(self.energy_of(py, phase, theta, omega, S)?.total()))
+    }
+
+    /// Energy terms (J): `kinetic`, `gravitational`, `spring`, `total`.
+    #[pyo3(signature = (phase, theta, omega, *, S = None))]
+    #[allow(non_snake_case)]
+    fn energy_terms<'py>(
+        &self,
+        py: Python<'py>,
+        phase: &Bound<'py, PyAny>,
+        theta: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+        S: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| {
+            let e = self.energy_of(py, phase, theta, omega, S)?;
+            let dict = PyDict::new(py);
+            dict.set_item("kinetic", e.kinetic)?;
+            dict.set_item("gravitational", e.gravitational)?;
+            dict.set_item("spring", e.spring)?;
+            dict.set_item("total", e.total())?;
+            Ok(dict)
+        })
+    }
+
+    /// Named point positions (m), each of shape (2,), in the floor frame with its origin
+    /// at the right heel's contact point.
+    #[pyo3(signature = (phase, theta, *, S = None))]
+    #[allow(non_snake_case)]
+    fn points<'py>(
+        &self,
+        py: Python<'py>,
+        phase: &Bound<'py, PyAny>,
+        theta: &Bound<'py, PyAny>,
+        S: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| {
+            let phase = convert::phase(phase)?;
+            let q = convert::q(theta, "theta")?;
+            let s = convert::s(py, phase, S)?;
+            let dict = PyDict::new(py);
+            for (name, position) in self.inner.points(phase, &q, s).named() {
+                dict.set_item(name, convert::vec2(py, &position))?;
+            }
+            Ok(dict)
+        })
+    }
+
+    /// Floor reactions (N) on the body: `"right"` (2,), `"left"` (2,) in Phase 1, else None.
+    /// θ̈ comes from [`Self::accelerations`] with the same arguments.
+    #[pyo3(signature = (phase, theta, omega, moments, *, S = None))]
+    #[allow(non_snake_case)]
+    fn floor_reactions<'py>(
+        &self,
+        py: Python<'py>,
+        phase: &Bound<'py, PyAny>,
+        theta: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+        moments: &Bound<'py, PyAny>,
+        S: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| {
+            let phase = convert::phase(phase)?;
+            let q = convert::q(theta, "theta")?;
+            let qd = convert::q(omega, "omega")?;
+            let m = convert::moments(moments)?;
+            let s = convert::s(py, phase, S)?;
+            let qdd = self
+                .inner
+                .accelerations(phase, &q, &qd, &m, s)
+                .into_py_result(py)?;
+            let reactions = self.inner.floor_reactions(phase, &q, &qd, &qdd, s);
+            let dict = PyDict::new(py);
+            dict.set_item("right", convert::vec2(py, &reactions.right))?;
+            match reactions.left {
+                Some(left) => dict.set_item("left", convert::vec2(py, &left))?,
+                None => dict.set_item("left", py.None())?,
+            }
+            Ok(dict)
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.inner.params();
+        let defaults = ow::Params::default();
+        let changed: Vec<String> = p
+            .entries()
+            .iter()
+            .zip(defaults.entries().iter())
+            .filter(|((_, v), (_, d))| v.to_bits() != d.to_bits())
+            .map(|((name, v), _)| format!("'{name}': {v:?}"))
+            .collect();
+        if changed.is_empty() {
+            "OnyshkoWinter()".to_owned()
+        } else {
+            format!("OnyshkoWinter({{{}}})", changed.join(", "))
+        }
+    }
+}
+
+impl PyOnyshkoWinter {
+    /// Shared by `energy` and `energy_terms`.
+    #[allow(non_snake_case)]
+    fn energy_of(
+        &self,
+        py: Python<'_>,
+        phase: &Bound<'_, PyAny>,
+        theta: &Bound<'_, PyAny>,
+        omega: &Bound<'_, PyAny>,
+        S: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<ow::Energy> {
+        let phase = convert::phase(phase)?;
+        let q = convert::q(theta, "theta")?;
+        let qd = convert::q(omega, "omega")?;
+        let s = convert::s(py, phase, S)?;
+        Ok(self.inner.energy(phase, &q, &qd, s))
+    }
+}
+
+/// Joint-moment names in `moments` order.
+pub(crate) const MOMENTS: [&str; 6] = MOMENT_NAMES;
+
+/// Named points, in the order `points()` returns them.
+pub(crate) fn point_names() -> Vec<&'static str> {
+    Point::ALL.iter().map(|p| p.name()).collect()
+}
