@@ -37,13 +37,7 @@ fn reactions(c: &mut Criterion) {
         .unwrap();
     c.bench_function("onyshko_winter/floor_reactions/phase1", |b| {
         b.iter(|| {
-            black_box(model.floor_reactions(
-                Phase::DoubleSupport,
-                black_box(&q),
-                &qd,
-                &qdd,
-                s,
-            ))
+            black_box(model.floor_reactions(Phase::DoubleSupport, black_box(&q), &qd, &qdd, s))
         })
     });
     c.bench_function("onyshko_winter/energy/phase1", |b| {

@@ -38,7 +38,10 @@ fn main() {
                 println!("phase {phase}");
                 println!(
                     "  θ̈ (rad/s²) = [{}]",
-                    qdd.iter().map(|v| format!("{v:9.4}")).collect::<Vec<_>>().join(",")
+                    qdd.iter()
+                        .map(|v| format!("{v:9.4}"))
+                        .collect::<Vec<_>>()
+                        .join(",")
                 );
                 println!(
                     "  energy (J): kinetic {:.4}, gravitational {:.4}, spring {:.6}, total {:.4}",
@@ -47,7 +50,10 @@ fn main() {
                     e.spring,
                     e.total()
                 );
-                print!("  floor reaction (N): right ({:.2}, {:.2})", r.right.x, r.right.y);
+                print!(
+                    "  floor reaction (N): right ({:.2}, {:.2})",
+                    r.right.x, r.right.y
+                );
                 if let Some(l) = r.left {
                     print!(", left toe ({:.2}, {:.2})", l.x, l.y);
                 }

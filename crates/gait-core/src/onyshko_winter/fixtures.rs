@@ -9,13 +9,13 @@ use crate::math::Vec2;
 /// behind, HAT upright. Phase 1 also needs `S` (see [`double_support_s`]).
 pub fn walking_posture() -> Q {
     Q::from([
-        1.05,  // right foot, heel→ankle: toe raised by ≈ 0.08 rad
-        1.75,  // right shank tilted back
-        1.85,  // right thigh: knee ahead of the hip
-        1.57,  // HAT upright
-        1.30,  // left thigh: knee behind the hip
-        1.10,  // left shank
-        2.30,  // left foot, toe→ankle: heel raised by ≈ 0.32 rad
+        1.05, // right foot, heel→ankle: toe raised by ≈ 0.08 rad
+        1.75, // right shank tilted back
+        1.85, // right thigh: knee ahead of the hip
+        1.57, // HAT upright
+        1.30, // left thigh: knee behind the hip
+        1.10, // left shank
+        2.30, // left foot, toe→ankle: heel raised by ≈ 0.32 rad
     ])
 }
 

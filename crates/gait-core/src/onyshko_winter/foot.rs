@@ -63,14 +63,30 @@ mod tests {
         // C from the triangle agrees with the printed 0.189 m to half a unit in the last
         // printed digit (0.5 mm); γ comes out 0.3092 rad against the printed 0.310: the
         // 0.75 mrad is the 0.17 mm CG discrepancy seen from 0.189 m (0.17/189 = 0.9 mrad).
-        assert!((foot.heel_to_cg() - p.heel_to_foot_cg).abs() < 5e-4, "{}", foot.heel_to_cg());
-        assert!((foot.cg_angle() - p.gamma).abs() < 1e-3, "{}", foot.cg_angle());
+        assert!(
+            (foot.heel_to_cg() - p.heel_to_foot_cg).abs() < 5e-4,
+            "{}",
+            foot.heel_to_cg()
+        );
+        assert!(
+            (foot.cg_angle() - p.gamma).abs() < 1e-3,
+            "{}",
+            foot.cg_angle()
+        );
         // The CG placed by (C, γ) is 0.17 mm from the midpoint, the toe 0.15 mm below the
         // floor: pin both figures at that size (±0.05 mm).
         let miss = foot.table_cg_discrepancy(&p);
         assert!((miss - 0.17e-3).abs() < 0.05e-3, "CG discrepancy {miss}");
-        assert!((foot.toe.y + 0.15e-3).abs() < 0.05e-3, "toe height {}", foot.toe.y);
+        assert!(
+            (foot.toe.y + 0.15e-3).abs() < 0.05e-3,
+            "toe height {}",
+            foot.toe.y
+        );
         // Heel–toe length ≈ 0.2809 m.
-        assert!((foot.heel_toe_length() - 0.2809).abs() < 5e-4, "{}", foot.heel_toe_length());
+        assert!(
+            (foot.heel_toe_length() - 0.2809).abs() < 5e-4,
+            "{}",
+            foot.heel_toe_length()
+        );
     }
 }

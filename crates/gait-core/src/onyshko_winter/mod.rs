@@ -7,9 +7,9 @@
 
 pub mod chain;
 pub mod double_support;
-pub mod foot;
 #[doc(hidden)]
 pub mod fixtures;
+pub mod foot;
 pub mod foot_flat;
 pub mod heel_pivot;
 pub mod model;

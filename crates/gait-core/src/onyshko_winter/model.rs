@@ -332,13 +332,22 @@ impl OnyshkoWinter {
     }
 
     /// `Σ_b m_b (a_b + g ŷ)` over the given segments: the external force they need (N).
-    fn required_force(&self, phase: Phase, segments: &[usize], trig: &Trig, qd: &Q, qdd: &Q) -> Vec2 {
+    fn required_force(
+        &self,
+        phase: Phase,
+        segments: &[usize],
+        trig: &Trig,
+        qd: &Q,
+        qdd: &Q,
+    ) -> Vec2 {
         let layout = &self.layouts[phase.index()];
         let g = Vec2::new(0.0, self.params.gravity);
         segments
             .iter()
             .map(|&j| {
-                let a = layout.point(Point::SEGMENT_CG[j]).acceleration(trig, qd, qdd);
+                let a = layout
+                    .point(Point::SEGMENT_CG[j])
+                    .acceleration(trig, qd, qdd);
                 layout.masses[j] * (a + g)
             })
             .sum()
@@ -356,8 +365,7 @@ impl OnyshkoWinter {
         const ALL: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
         if phase == Phase::DoubleSupport {
             let (gap, gap_rate) = self.hip_gap_trig(&trig, qd, s);
-            let on_left_hip =
-                self.params.hip_stiffness * gap + self.params.hip_damping * gap_rate;
+            let on_left_hip = self.params.hip_stiffness * gap + self.params.hip_damping * gap_rate;
             FloorReactions {
                 right: self.required_force(phase, &RIGHT, &trig, qd, qdd) + on_left_hip,
                 left: Some(self.required_force(phase, &LEFT, &trig, qd, qdd) - on_left_hip),

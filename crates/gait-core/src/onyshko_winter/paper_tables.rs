@@ -36,7 +36,12 @@ fn table_a2(p: &Params, c_heel: f64) -> Vec<Entry> {
         p.hip_to_hat_cg,
     );
     let (mf, ms, mt, mh) = (p.foot_mass, p.shank_mass, p.thigh_mass, p.hat_mass);
-    let (i_f, i_s, i_t, i_h) = (p.foot_inertia, p.shank_inertia, p.thigh_inertia, p.hat_inertia);
+    let (i_f, i_s, i_t, i_h) = (
+        p.foot_inertia,
+        p.shank_inertia,
+        p.thigh_inertia,
+        p.hat_inertia,
+    );
     let same = |v: f64| (Some(v), v);
     let rows: Vec<(usize, usize, (Option<f64>, f64))> = vec![
         (1, 1, same(mf * c_heel * c_heel + i_f + (ms + mt) * b * b)),
@@ -57,7 +62,9 @@ fn table_a2(p: &Params, c_heel: f64) -> Vec<Entry> {
         (6, 7, same(2.0 * (mh + mt) * (d + e) * a + 2.0 * ms * a * d)),
         (7, 7, same(i_f + (0.25 * mf + mh + mt + ms) * 4.0 * a * a)),
     ];
-    rows.into_iter().map(|(i, j, (pr, de))| (i, j, pr, de)).collect()
+    rows.into_iter()
+        .map(|(i, j, (pr, de))| (i, j, pr, de))
+        .collect()
 }
 
 fn table_a3(p: &Params, k: f64, z: f64) -> Vec<Entry> {
@@ -70,11 +77,24 @@ fn table_a3(p: &Params, k: f64, z: f64) -> Vec<Entry> {
         p.hip_to_hat_cg,
     );
     let (mf, ms, mt, mh) = (p.foot_mass, p.shank_mass, p.thigh_mass, p.hat_mass);
-    let (i_f, i_s, i_t, i_h) = (p.foot_inertia, p.shank_inertia, p.thigh_inertia, p.hat_inertia);
+    let (i_f, i_s, i_t, i_h) = (
+        p.foot_inertia,
+        p.shank_inertia,
+        p.thigh_inertia,
+        p.hat_inertia,
+    );
     let same = |v: f64| (Some(v), v);
     let mut rows: Vec<(usize, usize, (Option<f64>, f64))> = vec![
-        (1, 1, same(k * k * (2.0 * ms + 2.0 * mt + mh + mf) + mf * z * z + i_f)),
-        (1, 2, same(k * (ms * d + (2.0 * mt + mh + ms + mf) * (d + e)))),
+        (
+            1,
+            1,
+            same(k * k * (2.0 * ms + 2.0 * mt + mh + mf) + mf * z * z + i_f),
+        ),
+        (
+            1,
+            2,
+            same(k * (ms * d + (2.0 * mt + mh + ms + mf) * (d + e))),
+        ),
         // Printed `K[m_t + F + (…)(F + G)]`: a `+` for a product.
         (
             1,
@@ -88,14 +108,26 @@ fn table_a3(p: &Params, k: f64, z: f64) -> Vec<Entry> {
         (1, 5, same(-k * (mt * g + (ms + mf) * (f + g)))),
         (1, 6, same(-k * (ms * e + mf * (d + e)))),
         (1, 7, same(-k * mf * a)),
-        (2, 2, same(i_s + ms * d * d + (ms + 2.0 * mt + mh + mf) * (d + e).powi(2))),
-        (2, 3, same((mt * f + (mh + mt + ms + mf) * (f + g)) * (d + e))),
+        (
+            2,
+            2,
+            same(i_s + ms * d * d + (ms + 2.0 * mt + mh + mf) * (d + e).powi(2)),
+        ),
+        (
+            2,
+            3,
+            same((mt * f + (mh + mt + ms + mf) * (f + g)) * (d + e)),
+        ),
         (2, 4, same(mh * h * (d + e))),
         (2, 5, same(-(mt * g + (ms + mf) * (f + g)) * (d + e))),
         (2, 6, same(-(ms * e + mf * (d + e)) * (d + e))),
         // Omitted from Table A3.
         (2, 7, (None, -mf * a * (d + e))),
-        (3, 3, same(i_t + mt * f * f + (mh + mt + ms + mf) * (f + g).powi(2))),
+        (
+            3,
+            3,
+            same(i_t + mt * f * f + (mh + mt + ms + mf) * (f + g).powi(2)),
+        ),
         (3, 4, same(mh * h * (f + g))),
         (3, 5, same(-(mt * g + (ms + mf) * (f + g)) * (f + g))),
         (3, 6, same(-(ms * e + mf * (d + e)) * (f + g))),
@@ -123,7 +155,9 @@ fn table_a3(p: &Params, k: f64, z: f64) -> Vec<Entry> {
         // Phase 3: row 1 vanishes (K = Z = 0) and so does I_f's place in c_11.
         rows.retain(|(i, _, _)| *i != 1);
     }
-    rows.into_iter().map(|(i, j, (pr, de))| (i, j, pr, de)).collect()
+    rows.into_iter()
+        .map(|(i, j, (pr, de))| (i, j, pr, de))
+        .collect()
 }
 
 /// Gravity levers `Γ_i` (the `g cos θ_i` coefficients of R_i, kg·m), derived, per phase.
@@ -200,8 +234,12 @@ fn generic_coefficients_match_tables_a2_a3_and_name_the_misprints() {
             assert_eq!(ours, built.c[(j - 1, i - 1)], "c symmetric");
             match printed {
                 Some(v) if (v - derived).abs() < 1e-12 => {}
-                Some(v) => misprints.push(format!("phase {phase} c_{i}{j}: printed {v:.6}, derived {derived:.6}")),
-                None => misprints.push(format!("phase {phase} c_{i}{j}: omitted, derived {derived:.6}")),
+                Some(v) => misprints.push(format!(
+                    "phase {phase} c_{i}{j}: printed {v:.6}, derived {derived:.6}"
+                )),
+                None => misprints.push(format!(
+                    "phase {phase} c_{i}{j}: omitted, derived {derived:.6}"
+                )),
             }
             listed[i - 1][j - 1] = true;
             listed[j - 1][i - 1] = true;
@@ -210,7 +248,13 @@ fn generic_coefficients_match_tables_a2_a3_and_name_the_misprints() {
         for i in 0..7 {
             for j in 0..7 {
                 if !listed[i][j] {
-                    assert!(built.c[(i, j)].abs() < 1e-14, "phase {phase} c_{}{} = {}", i + 1, j + 1, built.c[(i, j)]);
+                    assert!(
+                        built.c[(i, j)].abs() < 1e-14,
+                        "phase {phase} c_{}{} = {}",
+                        i + 1,
+                        j + 1,
+                        built.c[(i, j)]
+                    );
                 }
             }
         }
@@ -229,7 +273,11 @@ fn generic_coefficients_match_tables_a2_a3_and_name_the_misprints() {
                 assert!(got.norm() < 1e-15);
                 continue;
             }
-            assert!((got.x - want).abs() < 1e-12 && got.y.abs() < 1e-12, "phase {phase} Γ_{}: {got} vs {want}", i + 1);
+            assert!(
+                (got.x - want).abs() < 1e-12 && got.y.abs() < 1e-12,
+                "phase {phase} Γ_{}: {got} vs {want}",
+                i + 1
+            );
         }
     }
     // The four misprints of the tables (c_57 of A2; c_13, c_55, c_27 of A3, each in phases

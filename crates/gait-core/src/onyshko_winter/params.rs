@@ -284,10 +284,7 @@ impl Params {
     /// Parse and validate TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let params: Self = toml::from_str(text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map(|s| line_col(text, s.start))
-                .unwrap_or((0, 0));
+            let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((0, 0));
             GaitError::Parse {
                 file: "<toml>".into(),
                 line,
@@ -395,13 +392,18 @@ mod tests {
         let mut p = Params::default();
         p.heel_to_foot_cg = 0.25;
         let msg = p.validate().unwrap_err().to_string();
-        assert!(msg.contains("`C`") && msg.contains("foot triangle"), "{msg}");
+        assert!(
+            msg.contains("`C`") && msg.contains("foot triangle"),
+            "{msg}"
+        );
 
         let mut p = Params::default();
         p.alpha = 0.5;
         assert!(p.validate().unwrap_err().to_string().contains("`alpha`"));
 
-        let text = Params::default().to_json_string().replace("\"B\"", "\"Bx\"");
+        let text = Params::default()
+            .to_json_string()
+            .replace("\"B\"", "\"Bx\"");
         let msg = Params::from_json_str(&text).unwrap_err().to_string();
         assert!(msg.contains("Bx"), "{msg}");
 
@@ -409,7 +411,10 @@ mod tests {
             .to_toml_string()
             .replace("m_h = 54.2", "m_h = \"heavy\"");
         let msg = Params::from_toml_str(&text).unwrap_err().to_string();
-        assert!(msg.contains("<toml>:") && msg.contains("m_h") || msg.contains("invalid type"), "{msg}");
+        assert!(
+            msg.contains("<toml>:") && msg.contains("m_h") || msg.contains("invalid type"),
+            "{msg}"
+        );
     }
 
     #[test]
@@ -417,6 +422,10 @@ mod tests {
         let mut p = Params::default();
         p.set("m_h", 60.0).unwrap();
         assert_eq!(p.hat_mass, 60.0);
-        assert!(p.set("mass", 1.0).unwrap_err().to_string().contains("`mass`"));
+        assert!(p
+            .set("mass", 1.0)
+            .unwrap_err()
+            .to_string()
+            .contains("`mass`"));
     }
 }

@@ -23,7 +23,8 @@ fn undamped() -> OnyshkoWinter {
 /// C, γ taken from the triangle: lets the Phase 3 ↔ Phase 4 witness be exact.
 fn closed_foot() -> OnyshkoWinter {
     let mut p = Params::default();
-    p.alpha = std::f64::consts::PI - (p.heel_to_ankle * p.beta.sin() / (2.0 * p.ankle_to_foot_cg)).asin();
+    p.alpha =
+        std::f64::consts::PI - (p.heel_to_ankle * p.beta.sin() / (2.0 * p.ankle_to_foot_cg)).asin();
     let foot = super::foot::FootGeometry::new(&p);
     p.heel_to_foot_cg = foot.heel_to_cg();
     p.gamma = foot.cg_angle();
@@ -43,8 +44,22 @@ fn deriv(m: &OnyshkoWinter, phase: Phase, q: &Q, qd: &Q, mo: &Moments, s: f64) -
 /// One classic RK4 step (test-local; the simulator has its own).
 fn rk4(m: &OnyshkoWinter, phase: Phase, q: &mut Q, qd: &mut Q, mo: &Moments, s: f64, h: f64) {
     let (k1q, k1v) = deriv(m, phase, q, qd, mo, s);
-    let (k2q, k2v) = deriv(m, phase, &(*q + 0.5 * h * k1q), &(*qd + 0.5 * h * k1v), mo, s);
-    let (k3q, k3v) = deriv(m, phase, &(*q + 0.5 * h * k2q), &(*qd + 0.5 * h * k2v), mo, s);
+    let (k2q, k2v) = deriv(
+        m,
+        phase,
+        &(*q + 0.5 * h * k1q),
+        &(*qd + 0.5 * h * k1v),
+        mo,
+        s,
+    );
+    let (k3q, k3v) = deriv(
+        m,
+        phase,
+        &(*q + 0.5 * h * k2q),
+        &(*qd + 0.5 * h * k2v),
+        mo,
+        s,
+    );
     let (k4q, k4v) = deriv(m, phase, &(*q + h * k3q), &(*qd + h * k3v), mo, s);
     *q += h / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
     *qd += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
@@ -53,7 +68,10 @@ fn rk4(m: &OnyshkoWinter, phase: Phase, q: &mut Q, qd: &mut Q, mo: &Moments, s: 
 /// d/dt f(θ, θ̇) along the flow: Richardson extrapolation of central differences at ε and ε/2
 /// (ε = 1e-4), O(ε⁴).
 fn rate_along_flow(f: impl Fn(&Q, &Q) -> f64, q: &Q, qd: &Q, qdd: &Q) -> f64 {
-    let central = |eps: f64| (f(&(q + eps * qd), &(qd + eps * qdd)) - f(&(q - eps * qd), &(qd - eps * qdd))) / (2.0 * eps);
+    let central = |eps: f64| {
+        (f(&(q + eps * qd), &(qd + eps * qdd)) - f(&(q - eps * qd), &(qd - eps * qdd)))
+            / (2.0 * eps)
+    };
     let eps = 1e-4;
     (4.0 * central(eps / 2.0) - central(eps)) / 3.0
 }
@@ -113,7 +131,10 @@ fn energy_is_conserved_without_moments_and_damping() {
             let e = m.energy(phase, &q, &qd, s).total();
             worst = worst.max((e - e0.total()).abs() / scale);
         }
-        assert!(worst < 1e-8, "phase {phase}: relative energy drift {worst:e}");
+        assert!(
+            worst < 1e-8,
+            "phase {phase}: relative energy drift {worst:e}"
+        );
     }
 }
 
@@ -183,12 +204,18 @@ fn floor_reactions_obey_newtons_second_law() {
         };
         let total = reactions.right + reactions.left.unwrap_or_else(Vec2::zeros);
         let want = fd_force(&[0, 1, 2, 3, 4, 5, 6]);
-        assert!((total - want).norm() < 1e-3, "phase {phase}: {total} vs {want}");
+        assert!(
+            (total - want).norm() < 1e-3,
+            "phase {phase}: {total} vs {want}"
+        );
         if let Some(left) = reactions.left {
             // The left chain alone: floor + spring-damper force on the left hip.
             let spring = m.hip_spring_force(&qm, &qdm, s);
             let want_left = fd_force(&[3, 4, 5, 6]) - spring;
-            assert!((left - want_left).norm() < 1e-3, "left toe {left} vs {want_left}");
+            assert!(
+                (left - want_left).norm() < 1e-3,
+                "left toe {left} vs {want_left}"
+            );
         }
     }
 }
@@ -279,7 +306,10 @@ fn heel_off_moment_matches_toe_pivot_dynamics() {
 #[test]
 fn phase3_is_phase2_without_row_and_column_one() {
     let m = model();
-    let (c2, c3) = (&m.layout(Phase::HeelPivot).coefficients.c, &m.layout(Phase::FootFlat).coefficients.c);
+    let (c2, c3) = (
+        &m.layout(Phase::HeelPivot).coefficients.c,
+        &m.layout(Phase::FootFlat).coefficients.c,
+    );
     for i in 1..N_SEG {
         for j in 1..N_SEG {
             assert!((c2[(i, j)] - c3[(i, j)]).abs() < 1e-14);
@@ -300,9 +330,13 @@ fn points_follow_the_conventions() {
     assert!(pts.get(Point::RightHeel).norm() < 1e-15);
     assert!((pts.get(Point::RightHip) - pts.get(Point::LeftHip)).norm() < 1e-12);
     let pts3 = m.points(Phase::FootFlat, &q, 0.0);
-    assert!((pts3.get(Point::RightAnkle) - p.heel_to_ankle * crate::math::unit(p.beta)).norm() < 1e-15);
+    assert!(
+        (pts3.get(Point::RightAnkle) - p.heel_to_ankle * crate::math::unit(p.beta)).norm() < 1e-15
+    );
     let pts4 = m.points(Phase::ToePivot, &q, 0.0);
-    assert!((pts4.get(Point::RightToe) - Vec2::new(m.foot().heel_toe_length(), 0.0)).norm() < 1e-15);
+    assert!(
+        (pts4.get(Point::RightToe) - Vec2::new(m.foot().heel_toe_length(), 0.0)).norm() < 1e-15
+    );
     for phase in Phase::ALL {
         let pts = m.points(phase, &q, s);
         let d = |a: Point, b: Point| (pts.get(a) - pts.get(b)).norm();
@@ -316,7 +350,10 @@ fn points_follow_the_conventions() {
         let mid = 0.5 * (pts.get(Point::LeftAnkle) + pts.get(Point::LeftToe));
         assert!((pts.get(Point::LeftFootCg) - mid).norm() < 1e-12);
         let mid = 0.5 * (pts.get(Point::RightAnkle) + pts.get(Point::RightToe));
-        assert!((pts.get(Point::RightFootCg) - mid).norm() < 1e-12, "phase {phase}");
+        assert!(
+            (pts.get(Point::RightFootCg) - mid).norm() < 1e-12,
+            "phase {phase}"
+        );
     }
 }
 
@@ -330,7 +367,9 @@ fn point_velocities_match_finite_differences() {
     for phase in Phase::ALL {
         for point in Point::ALL {
             let eps = 1e-6;
-            let fd = (m.point(phase, point, &(q + eps * qd), 0.3) - m.point(phase, point, &(q - eps * qd), 0.3)) / (2.0 * eps);
+            let fd = (m.point(phase, point, &(q + eps * qd), 0.3)
+                - m.point(phase, point, &(q - eps * qd), 0.3))
+                / (2.0 * eps);
             let v = m.point_velocity(phase, point, &q, &qd);
             assert!((fd - v).norm() < 1e-8, "{phase} {point:?}");
             assert!((m.point_jacobian(phase, point, &q) * qd - v).norm() < 1e-12);

@@ -33,13 +33,18 @@ pub struct ConsistencyReport {
 
 /// Make `(θ, θ̇)` consistent with Phase 1 (hips together, equal hip velocities), by the
 /// smallest least-squares change; returns the new θ, θ̇, S and a report.
-pub fn make_consistent(model: &OnyshkoWinter, theta: &Q, omega: &Q) -> Result<(Q, Q, f64, ConsistencyReport)> {
+pub fn make_consistent(
+    model: &OnyshkoWinter,
+    theta: &Q,
+    omega: &Q,
+) -> Result<(Q, Q, f64, ConsistencyReport)> {
     let phase = Phase::DoubleSupport;
     let gap = |q: &Q| {
         model.point(phase, Point::RightHip, q, 0.0) - model.point(phase, Point::LeftHip, q, 0.0)
     };
     let gap_jacobian = |q: &Q| {
-        model.point_jacobian(phase, Point::RightHip, q) - model.point_jacobian(phase, Point::LeftHip, q)
+        model.point_jacobian(phase, Point::RightHip, q)
+            - model.point_jacobian(phase, Point::LeftHip, q)
     };
     let mut q = *theta;
     for _ in 0..50 {
@@ -50,7 +55,10 @@ pub fn make_consistent(model: &OnyshkoWinter, theta: &Q, omega: &Q) -> Result<(Q
         let row = gap_jacobian(&q).row(1).transpose();
         let norm2 = row.norm_squared();
         if !(norm2 > 0.0) {
-            return Err(GaitError::invalid_argument("theta", "hip height does not depend on the angles here"));
+            return Err(GaitError::invalid_argument(
+                "theta",
+                "hip height does not depend on the angles here",
+            ));
         }
         q -= row * (dy / norm2);
     }
@@ -64,7 +72,9 @@ pub fn make_consistent(model: &OnyshkoWinter, theta: &Q, omega: &Q) -> Result<(Q
     let s = -gap(&q).x;
     let jac = gap_jacobian(&q);
     let jjt = jac * jac.transpose();
-    let inv = jjt.try_inverse().ok_or_else(|| GaitError::invalid_argument("theta", "singular hip-gap Jacobian"))?;
+    let inv = jjt
+        .try_inverse()
+        .ok_or_else(|| GaitError::invalid_argument("theta", "singular hip-gap Jacobian"))?;
     let qd = omega - jac.transpose() * (inv * (jac * omega));
     let dq = q - theta;
     let dqd = qd - omega;

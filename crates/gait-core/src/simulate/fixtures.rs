@@ -22,14 +22,16 @@ pub fn synthetic_step() -> (OnyshkoWinter, MomentSchedule, InitialState) {
     ]);
     let (q, qd, s, _) = make_consistent(&model, &q, &omega)
         .unwrap_or_else(|e| unreachable!("fixture is consistent: {e}"));
-    let schedule = MomentSchedule::Constant { moments: [
-        -11.123446761605926,
-        -39.42806476725988,
-        52.15282844653234,
-        -32.21546285229755,
-        31.962378007404112,
-        -44.879247216981554,
-    ] };
+    let schedule = MomentSchedule::Constant {
+        moments: [
+            -11.123446761605926,
+            -39.42806476725988,
+            52.15282844653234,
+            -32.21546285229755,
+            31.962378007404112,
+            -44.879247216981554,
+        ],
+    };
     let init = InitialState {
         phase: Phase::DoubleSupport,
         theta: q.into(),
@@ -39,4 +41,3 @@ pub fn synthetic_step() -> (OnyshkoWinter, MomentSchedule, InitialState) {
     };
     (model, schedule, init)
 }
-

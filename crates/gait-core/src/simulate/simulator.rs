@@ -9,8 +9,7 @@ use super::trajectory::{EventRecord, Sample, SimResult, Status, Summary, Traject
 use super::transitions;
 use crate::error::{GaitError, Result};
 use crate::integrate::{
-    integrate_to, Dopri5, Euler, Integrator, Progress, Rk4, RootOptions,
-    StepOutcome, Stop,
+    integrate_to, Dopri5, Euler, Integrator, Progress, Rk4, RootOptions, StepOutcome, Stop,
 };
 use crate::onyshko_winter::{OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::MomentSchedule;
@@ -93,7 +92,8 @@ pub fn simulate(
             Ok(run(&mut integ, model, schedule, initial, options))
         }
         IntegratorChoice::Dopri5 { .. } | IntegratorChoice::Dopri5Fixed { .. } => {
-            let mut integ = Dopri5::<NY>::new(options.integrator.dopri5_options(options.max_steps))?;
+            let mut integ =
+                Dopri5::<NY>::new(options.integrator.dopri5_options(options.max_steps))?;
             Ok(run(&mut integ, model, schedule, initial, options))
         }
     }
@@ -201,9 +201,11 @@ fn run<I: Integrator<NY>>(
         }
         let finish = match finish {
             Ok(f) => f,
-            Err(e) => break 'outer Status::Diverged {
-                reason: e.to_string(),
-            },
+            Err(e) => {
+                break 'outer Status::Diverged {
+                    reason: e.to_string(),
+                }
+            }
         };
         t = finish.t;
         y = finish.y;
@@ -256,7 +258,11 @@ fn run<I: Integrator<NY>>(
                     EventKind::RightFootFlat => {
                         match transitions::right_foot_flat(model, &y, options.impact) {
                             Ok(v) => v,
-                            Err(e) => break Status::Diverged { reason: e.to_string() },
+                            Err(e) => {
+                                break Status::Diverged {
+                                    reason: e.to_string(),
+                                }
+                            }
                         }
                     }
                     _ => transitions::right_heel_off(model, &y),
@@ -277,7 +283,11 @@ fn run<I: Integrator<NY>>(
                 if phase == Phase::HeelPivot && (rff_pending || y[0] <= model.params().beta) {
                     match transitions::right_foot_flat(model, &y, options.impact) {
                         Ok(v) => y = v,
-                        Err(e) => break Status::Diverged { reason: e.to_string() },
+                        Err(e) => {
+                            break Status::Diverged {
+                                reason: e.to_string(),
+                            }
+                        }
                     }
                     events.push(record(EventKind::RightFootFlat, t, phase, Phase::FootFlat));
                     phase = Phase::FootFlat;
@@ -286,7 +296,8 @@ fn run<I: Integrator<NY>>(
                 if phase == Phase::FootFlat {
                     let sys = PhaseSystem::new(model, schedule, phase, phase_start, s);
                     if let Ok((q, qd, qdd)) = sys.kinematics(t, &y) {
-                        let m_toe = model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t));
+                        let m_toe =
+                            model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t));
                         if m_toe < 0.0 {
                             y = transitions::right_heel_off(model, &y);
                             events.push(record(EventKind::RightHeelOff, t, phase, Phase::ToePivot));
@@ -327,7 +338,11 @@ fn run<I: Integrator<NY>>(
             final_phase: phase,
             final_theta: q.into(),
             final_omega: qd.into(),
-            peak_vertical_grf: if peak_grf.is_finite() { peak_grf } else { f64::NAN },
+            peak_vertical_grf: if peak_grf.is_finite() {
+                peak_grf
+            } else {
+                f64::NAN
+            },
             n_rhs: integ.stats().n_rhs,
         },
         trajectory,

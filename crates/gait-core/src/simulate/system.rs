@@ -16,7 +16,10 @@ pub type State = Vector<NY>;
 /// Split a state into (θ, θ̇).
 #[inline]
 pub fn split(y: &State) -> (Q, Q) {
-    (y.fixed_rows::<7>(0).into_owned(), y.fixed_rows::<7>(7).into_owned())
+    (
+        y.fixed_rows::<7>(0).into_owned(),
+        y.fixed_rows::<7>(7).into_owned(),
+    )
 }
 
 /// Join (θ, θ̇) into a state.

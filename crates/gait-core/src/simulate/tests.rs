@@ -1,11 +1,11 @@
 //! Tests of the hybrid step simulation.
 
+use super::fixtures::synthetic_step;
 use super::system::{join, split};
 use super::*;
 use crate::onyshko_winter::fixtures::{double_support_s, SplitMix};
 use crate::onyshko_winter::{cross, OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::MomentSchedule;
-use super::fixtures::synthetic_step;
 
 fn constant(m: [f64; 6]) -> MomentSchedule {
     MomentSchedule::Constant { moments: m }
@@ -52,10 +52,16 @@ fn rff_impact_conserves_ankle_momentum_and_dissipates() {
         };
         let before = upper(Phase::HeelPivot, &q, &qd);
         let after_h = upper(Phase::FootFlat, &q2, &qd2);
-        assert!((before - after_h).abs() < 1e-10 * (1.0 + before.abs()), "{before} vs {after_h}");
+        assert!(
+            (before - after_h).abs() < 1e-10 * (1.0 + before.abs()),
+            "{before} vs {after_h}"
+        );
         let e_before = model.energy(Phase::HeelPivot, &q, &qd, 0.0).kinetic;
         let e_after = model.energy(Phase::FootFlat, &q2, &qd2, 0.0).kinetic;
-        assert!(e_after <= e_before + 1e-12, "impact added energy: {e_before} → {e_after}");
+        assert!(
+            e_after <= e_before + 1e-12,
+            "impact added energy: {e_before} → {e_after}"
+        );
     }
 }
 
@@ -77,7 +83,13 @@ fn euler_reproduces_the_papers_scheme() {
     let q0 = Q::from(init.theta);
     let qd0 = Q::from(init.omega);
     let qdd0 = model
-        .accelerations(Phase::DoubleSupport, &q0, &qd0, &schedule.at(0.0, Phase::DoubleSupport, 0.0), init.s)
+        .accelerations(
+            Phase::DoubleSupport,
+            &q0,
+            &qd0,
+            &schedule.at(0.0, Phase::DoubleSupport, 0.0),
+            init.s,
+        )
         .unwrap();
     let s1 = result.trajectory.samples[1];
     assert_eq!(s1.t, h);
@@ -95,13 +107,18 @@ fn bad_options_and_failures() {
         integrator: IntegratorChoice::Rk4 { h: 0.0 },
         ..SimOptions::default()
     };
-    let msg = simulate(&model, &zero, &init, &bad).unwrap_err().to_string();
+    let msg = simulate(&model, &zero, &init, &bad)
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("`h`"), "{msg}");
     let bad = SimOptions {
         t_max: -1.0,
         ..SimOptions::default()
     };
-    assert!(simulate(&model, &zero, &init, &bad).unwrap_err().to_string().contains("t_max"));
+    assert!(simulate(&model, &zero, &init, &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("t_max"));
     let mut nan = init;
     nan.theta[2] = f64::NAN;
     assert!(simulate(&model, &zero, &nan, &SimOptions::default())
@@ -110,7 +127,11 @@ fn bad_options_and_failures() {
         .contains("theta[2]"));
     // No moments: the body collapses and the step does not complete.
     let result = simulate(&model, &zero, &init, &SimOptions::default()).unwrap();
-    assert!(matches!(result.summary.status, Status::Fell { .. }), "{:?}", result.summary.status);
+    assert!(
+        matches!(result.summary.status, Status::Fell { .. }),
+        "{:?}",
+        result.summary.status
+    );
     // Huge moments: whatever happens is a status.
     let wild = constant([1e6, -1e6, 1e6, -1e6, 1e6, -1e6]);
     let result = simulate(&model, &wild, &init, &SimOptions::default()).unwrap();
@@ -126,7 +147,10 @@ fn consistency_helper_closes_the_hips() {
     let dq = Q::from_fn(|_, _| rng.uniform(-0.01, 0.01));
     let qd = Q::from_fn(|_, _| rng.uniform(-1.0, 1.0));
     let (q2, qd2, s, report) = make_consistent(&model, &(q + dq), &qd).unwrap();
-    assert!(report.residual.0 < 1e-12 && report.residual.1 < 1e-12, "{report:?}");
+    assert!(
+        report.residual.0 < 1e-12 && report.residual.1 < 1e-12,
+        "{report:?}"
+    );
     // The change is at most the perturbation we made (the minimum-norm correction).
     assert!(report.max_delta_theta < 0.02, "{report:?}");
     let gap = model.point(Phase::DoubleSupport, Point::RightHip, &q2, s)
@@ -136,7 +160,12 @@ fn consistency_helper_closes_the_hips() {
     assert!(rate.norm() < 1e-12);
 }
 
-fn transition_times(model: &OnyshkoWinter, schedule: &MomentSchedule, init: &InitialState, integrator: IntegratorChoice) -> Vec<f64> {
+fn transition_times(
+    model: &OnyshkoWinter,
+    schedule: &MomentSchedule,
+    init: &InitialState,
+    integrator: IntegratorChoice,
+) -> Vec<f64> {
     let options = SimOptions {
         integrator,
         recording: Recording::None,
@@ -163,11 +192,19 @@ fn transition_times(model: &OnyshkoWinter, schedule: &MomentSchedule, init: &Ini
 
 fn reference_times() -> Vec<f64> {
     let (model, schedule, init) = synthetic_step();
-    transition_times(&model, &schedule, &init, IntegratorChoice::Dopri5Fixed { h: 2e-5 })
+    transition_times(
+        &model,
+        &schedule,
+        &init,
+        IntegratorChoice::Dopri5Fixed { h: 2e-5 },
+    )
 }
 
 fn max_error(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// RK4 converges at order 4 through all transitions: halving h divides the worst event-time
@@ -181,11 +218,19 @@ fn rk4_event_times_converge_at_order_four() {
     let reference = reference_times();
     let errors: Vec<f64> = [2e-4, 1e-4, 5e-5]
         .iter()
-        .map(|&h| max_error(&transition_times(&model, &schedule, &init, IntegratorChoice::Rk4 { h }), &reference))
+        .map(|&h| {
+            max_error(
+                &transition_times(&model, &schedule, &init, IntegratorChoice::Rk4 { h }),
+                &reference,
+            )
+        })
         .collect();
     for w in errors.windows(2) {
         let ratio = w[0] / w[1];
-        assert!((11.0..22.0).contains(&ratio), "RK4 error ratios: {errors:?}");
+        assert!(
+            (11.0..22.0).contains(&ratio),
+            "RK4 error ratios: {errors:?}"
+        );
     }
 }
 
@@ -200,7 +245,17 @@ fn dopri5_converges_at_order_five_and_with_tolerance() {
     let reference = reference_times();
     let errors: Vec<f64> = [1e-3, 5e-4, 2.5e-4]
         .iter()
-        .map(|&h| max_error(&transition_times(&model, &schedule, &init, IntegratorChoice::Dopri5Fixed { h }), &reference))
+        .map(|&h| {
+            max_error(
+                &transition_times(
+                    &model,
+                    &schedule,
+                    &init,
+                    IntegratorChoice::Dopri5Fixed { h },
+                ),
+                &reference,
+            )
+        })
         .collect();
     for w in errors.windows(2) {
         let ratio = w[0] / w[1];
@@ -210,12 +265,24 @@ fn dopri5_converges_at_order_five_and_with_tolerance() {
         .iter()
         .map(|&tol| {
             max_error(
-                &transition_times(&model, &schedule, &init, IntegratorChoice::Dopri5 { rtol: tol, atol: tol * 1e-2, h_max: 5e-3 }),
+                &transition_times(
+                    &model,
+                    &schedule,
+                    &init,
+                    IntegratorChoice::Dopri5 {
+                        rtol: tol,
+                        atol: tol * 1e-2,
+                        h_max: 5e-3,
+                    },
+                ),
                 &reference,
             )
         })
         .collect();
     // 100× tighter tolerance: at least 20× smaller error, and below 1e-9 s at rtol 1e-10.
-    assert!(adaptive[0] / adaptive[1] > 20.0 && adaptive[1] / adaptive[2] > 20.0, "{adaptive:?}");
+    assert!(
+        adaptive[0] / adaptive[1] > 20.0 && adaptive[1] / adaptive[2] > 20.0,
+        "{adaptive:?}"
+    );
     assert!(adaptive[2] < 1e-9, "{adaptive:?}");
 }

@@ -187,7 +187,12 @@ impl Trajectory {
                 .map_err(|e| std::io::Error::other(e.to_string()))?;
             let (q, qd) = split(&smp.y);
             let mut row: Vec<String> = vec![format!("{}", smp.t), smp.phase.number().to_string()];
-            row.extend(q.iter().chain(qd.iter()).chain(d.qdd.iter()).map(|v| v.to_string()));
+            row.extend(
+                q.iter()
+                    .chain(qd.iter())
+                    .chain(d.qdd.iter())
+                    .map(|v| v.to_string()),
+            );
             row.extend(d.moments.iter().map(|v| v.to_string()));
             for (_, p) in d.points.named() {
                 row.push(p.x.to_string());
