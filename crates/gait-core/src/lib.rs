@@ -12,6 +12,7 @@ pub mod error;
 pub mod integrate;
 pub mod math;
 pub mod onyshko_winter;
+pub mod scenario;
 pub mod schedule;
 pub mod simulate;
 

@@ -16,6 +16,7 @@
 //! The foot CG here is the ankle–toe midpoint, so the heel→CG distance `C` in the formulas
 //! is the triangle's (0.18908 m), not the printed 0.189; with that, every other entry agrees
 //! to 1e-12.
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
 use super::model::OnyshkoWinter;
 use super::params::Params;

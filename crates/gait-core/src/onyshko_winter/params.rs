@@ -357,6 +357,7 @@ pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
 }
 
 #[cfg(test)]
+#[allow(clippy::field_reassign_with_default)] // tests change one field at a time
 mod tests {
     use super::*;
 

@@ -1,4 +1,5 @@
 //! Independent witnesses for every equation of the 7-segment model.
+#![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
 use super::chain::N_SEG;
 use super::fixtures::{double_support_s, walking_posture, SplitMix};

@@ -54,7 +54,7 @@ pub fn make_consistent(
         }
         let row = gap_jacobian(&q).row(1).transpose();
         let norm2 = row.norm_squared();
-        if !(norm2 > 0.0) {
+        if norm2.is_nan() || norm2 <= 0.0 {
             return Err(GaitError::invalid_argument(
                 "theta",
                 "hip height does not depend on the angles here",
@@ -63,7 +63,7 @@ pub fn make_consistent(
         q -= row * (dy / norm2);
     }
     let residual_gap = gap(&q).y.abs();
-    if !(residual_gap < 1e-9) {
+    if residual_gap.is_nan() || residual_gap >= 1e-9 {
         return Err(GaitError::invalid_argument(
             "theta",
             format!("cannot put both feet on the floor (hip height mismatch {residual_gap:e} m after 50 iterations)"),

@@ -161,8 +161,10 @@ pub fn watched(phase: Phase, fall: FallCriteria, strict_contacts: bool) -> Vec<E
         .into_iter()
         .map(|kind| {
             let watch = Watch { kind, fall };
-            let terminal = !(kind.is_diagnostic() && !strict_contacts)
-                && !(phase == Phase::DoubleSupport && kind == EventKind::RightFootFlat);
+            // Diagnostics are reported only, unless strict; RFF in Phase 1 is reported and
+            // its contact deferred to LTO.
+            let deferred_rff = phase == Phase::DoubleSupport && kind == EventKind::RightFootFlat;
+            let terminal = (!kind.is_diagnostic() || strict_contacts) && !deferred_rff;
             if terminal {
                 Event::terminal(watch, Direction::Falling)
             } else {
