@@ -9,10 +9,10 @@
 //! Units are SI throughout (m, kg, s, N, N·m) and angles are radians.
 
 pub mod error;
+pub mod hu;
 pub mod integrate;
 pub mod math;
 pub mod onyshko_winter;
-pub mod scenario;
 pub mod schedule;
 pub mod simulate;
 
