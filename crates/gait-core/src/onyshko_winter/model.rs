@@ -204,41 +204,64 @@ impl OnyshkoWinter {
     /// Phase 1, the hip spring `S_k d_i [S sin θ_i + Σ_j d_j sin(θ_i − θ_j)]` and damper
     /// moments `D_i` of (A10), all derived from the generic chain. N·m.
     pub fn rhs(&self, phase: Phase, q: &Q, qd: &Q, moments: &Moments, s: f64) -> Q {
-        self.rhs_trig(phase, &Trig::new(q), qd, moments, s)
+        self.equations_of_motion(phase, &Trig::new(q), qd, moments, s)
+            .1
     }
 
-    fn rhs_trig(&self, phase: Phase, trig: &Trig, qd: &Q, moments: &Moments, s: f64) -> Q {
+    /// `([a_ij], b)` in one pass: each `cos(θ_i − θ_j)`, `sin(θ_i − θ_j)` is formed once (by
+    /// the angle-difference identities) and used for both.
+    fn equations_of_motion(
+        &self,
+        phase: Phase,
+        trig: &Trig,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+    ) -> (Matrix7, Q) {
         let layout = &self.layouts[phase.index()];
         let k = &layout.coefficients;
         let g = self.params.gravity;
+        let mut a = Matrix7::zeros();
         let mut b = self.moment_forces(phase, moments);
         let qd2 = qd.component_mul(qd);
         for i in 0..N_SEG {
+            a[(i, i)] = k.c[(i, i)];
             // Gravity: −g Re(Γ_i e^{iθ_i}).
             let lever = k.gravity_lever[i];
             b[i] -= g * (lever.x * trig.cos[i] - lever.y * trig.sin[i]);
             for j in (i + 1)..N_SEG {
                 let (cos_ij, sin_ij) = trig.diff(i, j);
+                let (cij, sij) = (k.c[(i, j)], k.s[(i, j)]);
+                let a_ij = cij * cos_ij - sij * sin_ij;
+                a[(i, j)] = a_ij;
+                a[(j, i)] = a_ij;
                 // −[c sin(θi−θj) + s cos(θi−θj)] θ̇j² on row i; antisymmetric on row j.
-                let cij = k.c[(i, j)];
-                let sij = k.s[(i, j)];
-                b[i] -= (cij * sin_ij + sij * cos_ij) * qd2[j];
-                b[j] -= (-cij * sin_ij - sij * cos_ij) * qd2[i];
+                let v = cij * sin_ij + sij * cos_ij;
+                b[i] -= v * qd2[j];
+                b[j] += v * qd2[i];
             }
         }
         if let Some(gap) = &layout.hip_gap {
-            let delta = gap.position(trig, s);
-            let delta_rate = gap.velocity(trig, qd);
+            // ∂Δ/∂θ_j = i w_j e^{iθ_j}: rotate each w_j once.
+            let mut delta = gap.origin + s * gap.per_s;
+            let mut delta_rate = Vec2::zeros();
+            let mut partials = [Vec2::zeros(); N_SEG];
+            for j in 0..N_SEG {
+                let r = trig.rotate(j, gap.coef[j]);
+                delta += r;
+                partials[j] = super::chain::perp(r);
+                delta_rate += qd[j] * partials[j];
+            }
             // Force on the right hip: −S_k Δ − f Δ̇; virtual work F·δΔ.
             let force = -self.params.hip_stiffness * delta - self.params.hip_damping * delta_rate;
-            for i in 0..N_SEG {
-                b[i] += force.dot(&gap.partial(trig, i));
+            for j in 0..N_SEG {
+                b[j] += force.dot(&partials[j]);
             }
         }
         if phase == Phase::FootFlat {
             b[seg::RIGHT_FOOT] = 0.0;
         }
-        b
+        (a, b)
     }
 
     /// Angular accelerations θ̈ from `[a_ij] θ̈ = b` by Cholesky solves that follow the
@@ -255,9 +278,7 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Result<Q> {
-        let trig = Trig::new(q);
-        let a = self.mass_matrix_trig(phase, &trig);
-        let b = self.rhs_trig(phase, &trig, qd, moments, s);
+        let (a, b) = self.equations_of_motion(phase, &Trig::new(q), qd, moments, s);
         solve_phase(phase, &a, &b)
     }
 
