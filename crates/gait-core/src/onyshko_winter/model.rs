@@ -12,6 +12,7 @@
 use nalgebra::Cholesky;
 
 use super::chain::{Trig, N_SEG};
+use super::fast::{add_hip_spring, cholesky_solve_block, FastCoefficients};
 use super::foot::FootGeometry;
 use super::params::Params;
 use super::phase::{seg, Phase, PhaseLayout, Point, N_POINTS};
@@ -104,6 +105,7 @@ pub struct OnyshkoWinter {
     params: Params,
     foot: FootGeometry,
     layouts: [PhaseLayout; 4],
+    fast: [FastCoefficients; 4],
 }
 
 impl OnyshkoWinter {
@@ -117,10 +119,14 @@ impl OnyshkoWinter {
             foot_flat::layout(&params, &foot),
             toe_pivot::layout(&params, &foot),
         ];
+        let fast = layouts
+            .each_ref()
+            .map(|l| FastCoefficients::new(&l.coefficients));
         Ok(Self {
             params,
             foot,
             layouts,
+            fast,
         })
     }
 
@@ -271,6 +277,53 @@ impl OnyshkoWinter {
     /// `s` is used in Phase 1 only. Non-finite inputs give
     /// [`GaitError::SingularMassMatrix`] or non-finite outputs.
     pub fn accelerations(
+        &self,
+        phase: Phase,
+        q: &Q,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+    ) -> Result<Q> {
+        let trig = Trig::new(q);
+        let qd: [f64; N_SEG] = (*qd).into();
+        let mut a = [[0.0; N_SEG]; N_SEG];
+        let mut b: [f64; N_SEG] = self.moment_forces(phase, moments).into();
+        self.fast[phase.index()].assemble(&trig, &qd, self.params.gravity, &mut a, &mut b);
+        if let Some(gap) = &self.layouts[phase.index()].hip_gap {
+            add_hip_spring(
+                gap,
+                &trig,
+                &qd,
+                s,
+                self.params.hip_stiffness,
+                self.params.hip_damping,
+                &mut b,
+            );
+        }
+        let solved = match phase {
+            Phase::DoubleSupport => {
+                cholesky_solve_block::<3>(&a, &mut b, 0) && cholesky_solve_block::<4>(&a, &mut b, 3)
+            }
+            Phase::FootFlat => {
+                b[seg::RIGHT_FOOT] = 0.0;
+                cholesky_solve_block::<6>(&a, &mut b, 1)
+            }
+            Phase::HeelPivot | Phase::ToePivot => cholesky_solve_block::<7>(&a, &mut b, 0),
+        };
+        if solved {
+            Ok(Q::from(b))
+        } else {
+            Err(GaitError::SingularMassMatrix {
+                t: 0.0,
+                phase: phase.to_string(),
+            })
+        }
+    }
+
+    /// θ̈ by the straightforward route: nalgebra's `[a_ij]`, `b` and `Cholesky`. The
+    /// reference the hand-written hot path of [`Self::accelerations`] is tested against.
+    #[doc(hidden)]
+    pub fn accelerations_reference(
         &self,
         phase: Phase,
         q: &Q,

@@ -377,3 +377,32 @@ fn point_velocities_match_finite_differences() {
         }
     }
 }
+
+/// The hand-written hot path (plain arrays, own Cholesky) against nalgebra's mass matrix,
+/// right side and Cholesky: 1000 random states per phase, agreement to 1e-12 relative
+/// (both are backward-stable solves of systems with condition numbers ≈ 1e3).
+#[test]
+fn fast_path_matches_nalgebra_reference() {
+    let m = model();
+    let mut rng = SplitMix(17);
+    for phase in Phase::ALL {
+        for _ in 0..1000 {
+            let (q, qd) = rng.state(0.5, 4.0);
+            let mo = rng.moments(100.0);
+            let fast = m.accelerations(phase, &q, &qd, &mo, 0.31).unwrap();
+            let reference = m
+                .accelerations_reference(phase, &q, &qd, &mo, 0.31)
+                .unwrap();
+            let scale = 1.0 + reference.amax();
+            assert!(
+                (fast - reference).amax() < 1e-12 * scale,
+                "phase {phase}: {fast} vs {reference}"
+            );
+        }
+    }
+    let mut q = walking_posture();
+    q[2] = f64::NAN;
+    assert!(m
+        .accelerations(Phase::HeelPivot, &q, &Q::zeros(), &Moments::zeros(), 0.0)
+        .is_err());
+}
