@@ -27,7 +27,7 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
 }
 
 /// A shape as Python prints it: `(7,)`, `(2, 3)`, `()`.
-fn shape_str(shape: &[usize]) -> String {
+pub(crate) fn shape_str(shape: &[usize]) -> String {
     if let [n] = shape {
         format!("({n},)")
     } else {
@@ -66,20 +66,7 @@ pub(crate) fn vector<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyRe
             format!("expected an array of {N} real numbers, got NoneType"),
         ));
     }
-    let asarray = ASARRAY.import(py, "numpy", "asarray")?;
-    let coerced = asarray.call1((obj, "float64")).map_err(|e| {
-        value_error(
-            py,
-            name,
-            format!(
-                "expected an array of {N} real numbers, got {}: {e}",
-                type_name(obj)
-            ),
-        )
-    })?;
-    let array = coerced
-        .cast_into::<PyArrayDyn<f64>>()
-        .map_err(|e| value_error(py, name, format!("expected a float64 array: {e}")))?;
+    let array = float_array(obj, name, &format!("an array of {N} real numbers"))?;
     if array.shape() != [N] {
         return Err(value_error(
             py,
@@ -100,6 +87,27 @@ pub(crate) fn vector<const N: usize>(obj: &Bound<'_, PyAny>, name: &str) -> PyRe
         *slot = value;
     }
     Ok(out)
+}
+
+/// `numpy.asarray(obj, "float64")` as a float64 array of any shape; the error names `name`.
+/// `expected` reads "an array of 7 real numbers" and the like.
+pub(crate) fn float_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+    expected: &str,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let py = obj.py();
+    let asarray = ASARRAY.import(py, "numpy", "asarray")?;
+    let coerced = asarray.call1((obj, "float64")).map_err(|e| {
+        value_error(
+            py,
+            name,
+            format!("expected {expected}, got {}: {e}", type_name(obj)),
+        )
+    })?;
+    coerced
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|e| value_error(py, name, format!("expected a float64 array: {e}")))
 }
 
 /// θ, θ̇ or θ̈: shape (7,).

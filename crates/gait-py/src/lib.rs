@@ -6,12 +6,18 @@
 //! | `errors.rs` | `GaitError` hierarchy, `GaitError` → Python exception, panic guard |
 //! | `convert.rs` | argument checks and conversions (numpy ⇄ nalgebra) |
 //! | `model.rs` | `OnyshkoWinter` |
+//! | `schedule.rs` | `MomentSchedule` |
+//! | `simulate.rs` | `OnyshkoWinter.simulate`, `.make_consistent`, `Result` |
+//! | `sweep.rs` | `sweep`: many steps in parallel, GIL released |
 //!
 //! No physics here: each binding converts, calls gait-core and converts back.
 
 mod convert;
 mod errors;
 mod model;
+mod schedule;
+mod simulate;
+mod sweep;
 
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -29,6 +35,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<model::PyOnyshkoWinter>()?;
+    m.add_class::<schedule::PyMomentSchedule>()?;
+    m.add_class::<simulate::PySimResult>()?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::_synthetic_step, m)?)?;
     m.add("GaitError", py.get_type::<errors::GaitError>())?;
     m.add("GaitValueError", errors::gait_value_error(py)?)?;
     m.add("GaitOSError", errors::gait_os_error(py)?)?;

@@ -10,6 +10,8 @@ use pyo3::types::PyDict;
 
 use crate::convert;
 use crate::errors::{guard, IntoPyResult};
+use crate::schedule::PyMomentSchedule;
+use crate::simulate::{self as sim, IntegratorArgs, PySimResult};
 
 /// The 7-segment planar gait model of Onyshko & Winter (1980).
 ///
@@ -18,7 +20,7 @@ use crate::errors::{guard, IntoPyResult};
 /// Table A1's values.
 #[pyclass(name = "OnyshkoWinter", module = "gaitdyn", frozen)]
 pub(crate) struct PyOnyshkoWinter {
-    inner: ow::OnyshkoWinter,
+    pub(crate) inner: ow::OnyshkoWinter,
 }
 
 #[pymethods]
@@ -186,6 +188,65 @@ impl PyOnyshkoWinter {
             }
             Ok(dict)
         })
+    }
+
+    /// Simulate one step from `(theta, omega)` in `phase` (S required in Phase 1) under
+    /// `schedule`, until LHS, a fall, divergence or `t_max` (s). The GIL is released while
+    /// it runs. `record_dt` (s) is the sampling grid; `None` records every integrator step.
+    #[pyo3(signature = (
+        schedule, theta, omega, *, S = None, phase = None, integrator = "dopri5", rtol = 1e-8,
+        atol = 1e-10, h = 1e-4, t_max = 1.5, record_dt = Some(1e-3), impact = "momentum"
+    ))]
+    #[allow(clippy::too_many_arguments, non_snake_case)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        schedule: &PyMomentSchedule,
+        theta: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+        S: Option<&Bound<'py, PyAny>>,
+        phase: Option<&Bound<'py, PyAny>>,
+        integrator: &str,
+        rtol: f64,
+        atol: f64,
+        h: f64,
+        t_max: f64,
+        record_dt: Option<f64>,
+        impact: &str,
+    ) -> PyResult<PySimResult> {
+        guard(|| {
+            let one = 1_i64.into_pyobject(py)?.into_any();
+            let args = IntegratorArgs {
+                name: integrator,
+                rtol,
+                atol,
+                h,
+            };
+            sim::run(
+                py,
+                &self.inner,
+                schedule,
+                theta,
+                omega,
+                S,
+                phase.unwrap_or(&one),
+                &args,
+                t_max,
+                record_dt,
+                impact,
+            )
+        })
+    }
+
+    /// Make `(theta, omega)` consistent with double support (both feet on the floor, equal
+    /// hip velocities) by the smallest change: `(theta, omega, S, report)`.
+    fn make_consistent<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        guard(|| sim::consistent(py, &self.inner, theta, omega))
     }
 
     fn __repr__(&self) -> String {

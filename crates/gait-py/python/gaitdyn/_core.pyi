@@ -1,8 +1,8 @@
 """Type stubs for the extension module ``gaitdyn._core`` (built from crates/gait-py/src)."""
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from os import PathLike
-from typing import Final, TypeAlias, TypedDict, final
+from typing import Any, Final, Literal, TypeAlias, TypedDict, final
 
 import numpy as np
 import numpy.typing as npt
@@ -14,10 +14,14 @@ __all__ = [
     "GaitError",
     "GaitOSError",
     "GaitValueError",
+    "MomentSchedule",
     "OnyshkoWinter",
+    "Result",
     "SimulationError",
     "__version__",
     "_panic_for_tests",
+    "_synthetic_step",
+    "sweep",
 ]
 
 __version__: Final[str]
@@ -42,6 +46,52 @@ class _EnergyTerms(TypedDict):
 class _FloorReactions(TypedDict):
     right: _FloatArray
     left: _FloatArray | None
+
+_IntArray = npt.NDArray[np.int64]
+_ObjectArray = npt.NDArray[np.object_]
+_Integrator: TypeAlias = Literal["dopri5", "rk4", "euler", "dopri5_fixed"]
+_Impact: TypeAlias = Literal["momentum", "zero_velocity"]
+_Interpolation: TypeAlias = Literal["linear", "cubic", "cubic_spline", "spline"]
+
+class _Event(TypedDict):
+    name: str  # LTO, RFF, RHO, LHS, FALL_*, or a diagnostic RIGHT_* / LEFT_*
+    t: float
+    percent: float | None  # % of the step; None unless the step completed
+    phase_before: int
+    phase_after: int
+
+class _Summary(TypedDict):
+    status: str
+    reason: str
+    step_time: float
+    step_length: float
+    peak_vertical_grf: float
+    final_phase: int
+    final_theta: _FloatArray
+    final_omega: _FloatArray
+    n_rhs: int
+    events: list[_Event]
+
+class _ConsistencyReport(TypedDict):
+    delta_theta: _FloatArray
+    delta_omega: _FloatArray
+    max_delta_theta: float
+    max_delta_omega: float
+    S: float
+    residual: tuple[float, float]
+
+class _SweepTable(TypedDict):
+    status: _ObjectArray  # completed / fell / diverged / time_limit / error
+    reason: _ObjectArray
+    t_LTO: _FloatArray  # NaN if absent
+    t_RFF: _FloatArray
+    t_RHO: _FloatArray
+    t_LHS: _FloatArray
+    step_time: _FloatArray
+    step_length: _FloatArray
+    peak_vertical_grf: _FloatArray
+    final_theta: _FloatArray  # (n, 7)
+    error: _ObjectArray  # "" unless the variant's inputs were bad
 
 class GaitError(Exception):
     """Base class of every error raised by gaitdyn."""
@@ -104,6 +154,141 @@ class OnyshkoWinter:
         S: float | None = None,
     ) -> _FloorReactions:
         """Floor reactions (N) on the body; ``left`` is None outside _Phase 1."""
+
+    def simulate(
+        self,
+        schedule: MomentSchedule,
+        theta: _ArrayLike,
+        omega: _ArrayLike,
+        *,
+        S: float | None = None,
+        phase: _Phase | None = None,
+        integrator: _Integrator = "dopri5",
+        rtol: float = 1e-8,
+        atol: float = 1e-10,
+        h: float = 1e-4,
+        t_max: float = 1.5,
+        record_dt: float | None = 1e-3,
+        impact: _Impact = "momentum",
+    ) -> Result:
+        """One step (GIL released). ``phase`` defaults to 1, where ``S`` is required;
+        ``record_dt=None`` records every integrator step; ``h`` is the fixed-step size."""
+    def make_consistent(
+        self, theta: _ArrayLike, omega: _ArrayLike
+    ) -> tuple[_FloatArray, _FloatArray, float, _ConsistencyReport]:
+        """(θ, θ̇, S, report) consistent with double support, by the smallest change."""
+
+@final
+class MomentSchedule:
+    """Joint moments M_ra … M_la (N·m) as a function of time (s) and phase. Immutable."""
+
+    @staticmethod
+    def constant(moments: _ArrayLike) -> MomentSchedule: ...
+    @staticmethod
+    def from_csv(
+        path: str | PathLike[str],
+        *,
+        interpolation: _Interpolation = "cubic",
+        step_time: float | None = None,
+    ) -> MomentSchedule:
+        """A table from CSV (``t`` or ``percent`` column + M_ra … M_la); ``step_time`` (s)
+        is required with a ``percent`` column."""
+    @staticmethod
+    def from_arrays(
+        t: _ArrayLike,
+        moments: _ArrayLike,
+        *,
+        interpolation: _Interpolation = "cubic",
+        percent: bool = False,
+        step_time: float | None = None,
+    ) -> MomentSchedule:
+        """A table from knots ``t`` (n,) (s, or % of ``step_time`` s) and moments (n, 6)."""
+    @staticmethod
+    def from_json(text: str) -> MomentSchedule: ...
+    def to_json(self) -> str: ...
+    def perturbed(self, perturbations: Sequence[str]) -> MomentSchedule:
+        """A new schedule with CLI-grammar perturbations, e.g. ``"left_ankle:phase1:+20%"``."""
+    def at(self, t: float, phase: _Phase, phase_start: float = 0.0) -> _FloatArray:
+        """The six moments (N·m), shape (6,)."""
+    @property
+    def kind(self) -> Literal["constant", "fourier", "table", "per_phase", "perturbed"]: ...
+    def __eq__(self, other: object) -> bool: ...
+
+@final
+class Result:
+    """The outcome of ``OnyshkoWinter.simulate``; arrays are read-only, one row per sample."""
+
+    @property
+    def status(self) -> Literal["completed", "fell", "diverged", "time_limit"]: ...
+    @property
+    def reason(self) -> str: ...
+    @property
+    def t(self) -> _FloatArray:
+        """(n,) s."""
+    @property
+    def phase(self) -> _IntArray:
+        """(n,) phase number 1-4."""
+    @property
+    def theta(self) -> _FloatArray:
+        """(n, 7) rad."""
+    @property
+    def omega(self) -> _FloatArray:
+        """(n, 7) rad/s."""
+    @property
+    def alpha(self) -> _FloatArray:
+        """(n, 7) rad/s²."""
+    @property
+    def moments(self) -> _FloatArray:
+        """(n, 6) N·m."""
+    @property
+    def grf(self) -> _FloatArray:
+        """(n, 4) N: right x, y, left x, y."""
+    @property
+    def hip_spring(self) -> _FloatArray:
+        """(n, 2) N, on the left hip; 0 outside Phase 1."""
+    @property
+    def energy(self) -> _FloatArray:
+        """(n, 4) J: kinetic, gravitational, spring, total."""
+    @property
+    def points(self) -> dict[str, _FloatArray]:
+        """POINT_NAMES → (n, 2) m."""
+    @property
+    def events(self) -> list[_Event]: ...
+    @property
+    def summary(self) -> _Summary: ...
+    def event_table(self) -> str: ...
+    def to_csv(self, path: str | PathLike[str]) -> None:
+        """One row per sample; the header carries units."""
+    def to_pandas(self) -> Any:
+        """A pandas.DataFrame with the CSV's columns (needs the ``pandas`` extra)."""
+    def __len__(self) -> int: ...
+
+def sweep(
+    model: OnyshkoWinter,
+    schedule: MomentSchedule,
+    theta: _ArrayLike,
+    omega: _ArrayLike,
+    *,
+    S: float | None = None,
+    perturbations: Sequence[Sequence[str]],
+    params: Sequence[Mapping[str, float] | None] | None = None,
+    phase: _Phase | None = None,
+    threads: int | None = None,
+    integrator: _Integrator = "dopri5",
+    rtol: float = 1e-6,
+    atol: float = 1e-9,
+    h: float = 1e-4,
+    t_max: float = 1.5,
+    impact: _Impact = "momentum",
+    progress: Callable[[int, int], object] | None = None,
+) -> _SweepTable:
+    """One step per variant, in parallel with the GIL released; rows in input order and
+    independent of ``threads``. A variant with bad inputs gets status ``"error"`` and a
+    message in ``error``. ``progress(done, total)`` is called after each chunk; Ctrl-C
+    raises KeyboardInterrupt (finished rows are discarded)."""
+
+def _synthetic_step() -> tuple[MomentSchedule, _FloatArray, _FloatArray, float]:
+    """A fast four-transition step of gait-core's fixtures (tests): (schedule, θ, θ̇, S)."""
 
 def _panic_for_tests(message: str) -> None:
     """Panic inside Rust (for tests: it must arrive as ``GaitError``)."""
