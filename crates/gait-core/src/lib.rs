@@ -18,6 +18,7 @@ pub mod hu;
 pub mod integrate;
 pub mod math;
 pub mod onyshko_winter;
+pub mod scenario;
 pub mod schedule;
 pub mod simulate;
 

@@ -106,6 +106,7 @@ pub fn add_hip_spring(
 /// place, by Cholesky `LLᵀ` (lower triangle of the block overwritten). `false` if the block
 /// is not positive definite (or not finite).
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // index loops read as the textbook algorithm
 pub fn cholesky_solve_block<const N: usize>(
     a: &[[f64; N_SEG]; N_SEG],
     b: &mut [f64; N_SEG],
@@ -124,7 +125,7 @@ pub fn cholesky_solve_block<const N: usize>(
         for k in 0..j {
             d -= l[j][k] * l[j][k];
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();
