@@ -45,7 +45,7 @@ impl Trig {
         let mut cos = [0.0; N_SEG];
         let mut sin = [0.0; N_SEG];
         for j in 0..N_SEG {
-            let (s, c) = theta[j].sin_cos();
+            let (s, c) = crate::math::sin_cos(theta[j]);
             sin[j] = s;
             cos[j] = c;
         }

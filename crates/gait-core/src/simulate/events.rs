@@ -100,7 +100,7 @@ pub struct Watch {
 
 impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
     fn value(&mut self, t: f64, y: &State, sys: &mut PhaseSystem<'a>) -> Result<f64> {
-        let (q, qd) = super::system::split(y);
+        let q = y.fixed_rows::<7>(0);
         let model = sys.model;
         let phase = sys.phase;
         Ok(match self.kind {
@@ -116,27 +116,21 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
                 let (q, qd, qdd) = sys.kinematics(t, y)?;
                 model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t))
             }
-            EventKind::LeftHeelStrike => model.left_heel_height(phase, &q, sys.s),
+            EventKind::LeftHeelStrike => sys.point(Point::LeftHeel, y).y,
             EventKind::FallHatTilt => {
                 self.fall.max_hat_tilt - (q[3] - std::f64::consts::FRAC_PI_2).abs()
             }
-            EventKind::FallHipLow => {
-                model.point(phase, Point::RightHip, &q, sys.s).y - self.fall.min_hip_height
-            }
+            EventKind::FallHipLow => sys.point(Point::RightHip, y).y - self.fall.min_hip_height,
             EventKind::FallKneeBelowFloor => {
-                let r = model.point(phase, Point::RightKnee, &q, sys.s).y;
-                let l = model.point(phase, Point::LeftKnee, &q, sys.s).y;
+                let r = sys.point(Point::RightKnee, y).y;
+                let l = sys.point(Point::LeftKnee, y).y;
                 r.min(l)
             }
             EventKind::RightReactionNegative => {
                 let (q, qd, qdd) = sys.kinematics(t, y)?;
-                let _ = qd;
                 model.floor_reactions(phase, &q, &qd, &qdd, sys.s).right.y
             }
-            EventKind::LeftToeBelowFloor => {
-                let _ = qd;
-                model.point(phase, Point::LeftToe, &q, sys.s).y
-            }
+            EventKind::LeftToeBelowFloor => sys.point(Point::LeftToe, y).y,
         })
     }
 }

@@ -1,10 +1,13 @@
 //! One phase of the 7-segment model as a first-order ODE for the integrators.
 
 use std::cell::Cell;
+use std::rc::Rc;
 
 use crate::integrate::OdeSystem;
+use crate::math::Vec2;
 use crate::math::Vector;
-use crate::onyshko_winter::{Moments, OnyshkoWinter, Phase, Q};
+use crate::onyshko_winter::chain::Trig;
+use crate::onyshko_winter::{Moments, OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::MomentSchedule;
 use crate::Result;
 
@@ -47,7 +50,16 @@ pub struct PhaseSystem<'a> {
     pub phase_start: f64,
     /// Phase 1 left-toe offset S (m).
     pub s: f64,
-    last: Cell<Option<(f64, State, Q)>>,
+    cache: Rc<Cache>,
+}
+
+/// The last evaluations, shared by the clones of one phase system (the integrator's and the
+/// observer's), so that an event function or the observer at a step's end reuses what the
+/// integrator just computed there.
+#[derive(Default)]
+struct Cache {
+    accelerations: Cell<Option<(f64, State, Q)>>,
+    trig: Cell<Option<(Q, Trig)>>,
 }
 
 impl<'a> PhaseSystem<'a> {
@@ -65,8 +77,32 @@ impl<'a> PhaseSystem<'a> {
             phase,
             phase_start,
             s,
-            last: Cell::new(None),
+            cache: Rc::default(),
         }
+    }
+
+    /// The cosines and sines of θ at `y` (cached).
+    #[inline]
+    pub fn trig(&self, y: &State) -> Trig {
+        let q: Q = y.fixed_rows::<7>(0).into_owned();
+        if let Some((q_last, trig)) = self.cache.trig.get() {
+            if q_last == q {
+                return trig;
+            }
+        }
+        let trig = Trig::new(&q);
+        self.cache.trig.set(Some((q, trig)));
+        trig
+    }
+
+    /// Position of a named point at `y` (m).
+    #[inline]
+    pub fn point(&self, point: Point, y: &State) -> Vec2 {
+        let trig = self.trig(y);
+        self.model
+            .layout(self.phase)
+            .point(point)
+            .position(&trig, self.s)
     }
 
     /// The joint moments at `t`.
@@ -82,7 +118,7 @@ impl<'a> PhaseSystem<'a> {
         if self.phase == Phase::FootFlat {
             qd[0] = 0.0;
         }
-        if let Some((t_last, y_last, qdd)) = self.last.get() {
+        if let Some((t_last, y_last, qdd)) = self.cache.accelerations.get() {
             if t_last == t && y_last == *y {
                 return Ok((q, qd, qdd));
             }
@@ -96,7 +132,7 @@ impl<'a> PhaseSystem<'a> {
                 }
                 other => other,
             })?;
-        self.last.set(Some((t, *y, qdd)));
+        self.cache.accelerations.set(Some((t, *y, qdd)));
         Ok((q, qd, qdd))
     }
 }
