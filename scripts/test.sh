@@ -26,4 +26,4 @@ python3 -m venv .venv-test
 .venv-test/bin/python -m pip install --quiet './crates/gait-py[test,plot,pandas]' selenium
 
 echo "== Python: pytest =="
-.venv-test/bin/python -m pytest crates/gait-py/tests -q
+GAITDYN_NO_DOCS_SCREENSHOT=1 .venv-test/bin/python -m pytest crates/gait-py/tests -q
