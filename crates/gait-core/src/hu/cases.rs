@@ -8,6 +8,11 @@
 //! | [`ContactCase::DoubleSupportFixed`] | IV-B case 1, eq. (29) | fixed | fixed, (28) | θ̈, F_g8 |
 //! | [`ContactCase::DoubleSupportSliding`] | IV-B case 2, eq. (36) | slides, (34) | slides, (33), (35) | θ̈, ẍ_t, F_g8 |
 //! | [`ContactCase::ToeSlidingHeelFixed`] | "omitted", derived here | slides | fixed, (6) | θ̈, ẍ_t, F_g8 |
+//! | [`ContactCase::ToeFixedHeelSliding`] | not in the paper, same rows | fixed | slides, (33), (35) | θ̈, F_g8 |
+//!
+//! The sixth combination is not among the paper's five (it assumes the toe of the hind leg
+//! slides whenever the heel does) but a simulation that switches contacts by friction
+//! ([`crate::hu::simulate`]) can reach it, so it is built from the same rows.
 //!
 //! # Derivation (Newton–Euler, then virtual work)
 //!
@@ -71,7 +76,8 @@ pub enum HeelContact {
     Sliding,
 }
 
-/// The five contact cases of a half gait cycle (Hu et al. Sect. IV).
+/// The five contact cases of a half gait cycle (Hu et al. Sect. IV), plus the sixth
+/// combination (toe fixed, heel sliding).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ContactCase {
     /// Single support, toe fixed: eq. (24), 8 degrees of freedom.
@@ -84,22 +90,27 @@ pub enum ContactCase {
     DoubleSupportSliding,
     /// Double support, toe sliding and heel fixed (omitted in the paper), 7 DOF.
     ToeSlidingHeelFixed,
+    /// Double support, toe fixed and heel sliding (not in the paper), 7 DOF.
+    ToeFixedHeelSliding,
 }
 
 impl ContactCase {
-    /// All five cases.
-    pub const ALL: [ContactCase; 5] = [
+    /// The paper's five cases and the sixth combination.
+    pub const ALL: [ContactCase; 6] = [
         ContactCase::SingleSupportToeFixed,
         ContactCase::SingleSupportToeSliding,
         ContactCase::DoubleSupportFixed,
         ContactCase::DoubleSupportSliding,
         ContactCase::ToeSlidingHeelFixed,
+        ContactCase::ToeFixedHeelSliding,
     ];
 
     /// The toe contact.
     pub fn toe(self) -> ToeContact {
         match self {
-            Self::SingleSupportToeFixed | Self::DoubleSupportFixed => ToeContact::Fixed,
+            Self::SingleSupportToeFixed | Self::DoubleSupportFixed | Self::ToeFixedHeelSliding => {
+                ToeContact::Fixed
+            }
             _ => ToeContact::Sliding,
         }
     }
@@ -109,7 +120,19 @@ impl ContactCase {
         match self {
             Self::SingleSupportToeFixed | Self::SingleSupportToeSliding => HeelContact::Free,
             Self::DoubleSupportFixed | Self::ToeSlidingHeelFixed => HeelContact::Fixed,
-            Self::DoubleSupportSliding => HeelContact::Sliding,
+            Self::DoubleSupportSliding | Self::ToeFixedHeelSliding => HeelContact::Sliding,
+        }
+    }
+
+    /// The case with the given toe and heel contacts.
+    pub fn from_contacts(toe: ToeContact, heel: HeelContact) -> Self {
+        match (toe, heel) {
+            (ToeContact::Fixed, HeelContact::Free) => Self::SingleSupportToeFixed,
+            (ToeContact::Sliding, HeelContact::Free) => Self::SingleSupportToeSliding,
+            (ToeContact::Fixed, HeelContact::Fixed) => Self::DoubleSupportFixed,
+            (ToeContact::Sliding, HeelContact::Sliding) => Self::DoubleSupportSliding,
+            (ToeContact::Sliding, HeelContact::Fixed) => Self::ToeSlidingHeelFixed,
+            (ToeContact::Fixed, HeelContact::Sliding) => Self::ToeFixedHeelSliding,
         }
     }
 
@@ -121,6 +144,7 @@ impl ContactCase {
             Self::DoubleSupportFixed => "double support, both fixed",
             Self::DoubleSupportSliding => "double support, both sliding",
             Self::ToeSlidingHeelFixed => "double support, toe sliding, heel fixed",
+            Self::ToeFixedHeelSliding => "double support, toe fixed, heel sliding",
         }
     }
 }

@@ -86,7 +86,7 @@ mod tests {
     use crate::math::Real;
 
     /// Forward θ̈ from τ, fed back, gives τ again (Pinocchio's aba/rnea round trip), for
-    /// all five cases (double support with the forward heel force).
+    /// all six cases (double support with the forward heel force).
     #[test]
     fn forward_then_inverse_returns_the_moments() {
         let m = model();
