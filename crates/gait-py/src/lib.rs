@@ -9,12 +9,14 @@
 //! | `schedule.rs` | `MomentSchedule` |
 //! | `simulate.rs` | `OnyshkoWinter.simulate`, `.make_consistent`, `Result` |
 //! | `sweep.rs` | `sweep`: many steps in parallel, GIL released |
+//! | `scenario_py.rs` | `Scenario`, `simulate(scenario, **options)` |
 //!
 //! No physics here: each binding converts, calls gait-core and converts back.
 
 mod convert;
 mod errors;
 mod model;
+mod scenario_py;
 mod schedule;
 mod simulate;
 mod sweep;
@@ -38,6 +40,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<schedule::PyMomentSchedule>()?;
     m.add_class::<simulate::PySimResult>()?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_class::<scenario_py::PyScenario>()?;
+    m.add_function(wrap_pyfunction!(scenario_py::simulate_py, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario_py::_time_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::_synthetic_step, m)?)?;
     m.add("GaitError", py.get_type::<errors::GaitError>())?;
     m.add("GaitValueError", errors::gait_value_error(py)?)?;

@@ -238,6 +238,19 @@ impl PyOnyshkoWinter {
         })
     }
 
+    /// Simulate a `gaitdyn.Scenario`'s step (start state, schedule, options) with this body
+    /// instead of the scenario's parameters; keywords replace options as in
+    /// `Scenario.simulate` (see `scenario_py.rs`).
+    #[pyo3(signature = (scenario, **options))]
+    fn simulate_scenario(
+        &self,
+        py: Python<'_>,
+        scenario: &crate::scenario_py::PyScenario,
+        options: Option<&Bound<'_, pyo3::types::PyDict>>,
+    ) -> PyResult<PySimResult> {
+        crate::scenario_py::simulate_with_model(py, &self.inner, scenario, options)
+    }
+
     /// Make `(theta, omega)` consistent with double support (both feet on the floor, equal
     /// hip velocities) by the smallest change: `(theta, omega, S, report)`.
     fn make_consistent<'py>(

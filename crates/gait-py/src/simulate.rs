@@ -119,10 +119,21 @@ pub(crate) fn run<'py>(
     let init = initial_state(py, phase, theta, omega, S)?;
     let recording = record_dt.map_or(Recording::Steps, |dt| Recording::Interval { dt });
     let options = options(py, integrator, t_max, recording, impact)?;
-    let model = model.clone();
-    let schedule = schedule.inner.clone();
+    run_with(py, model.clone(), schedule.inner.clone(), &init, &options)
+}
+
+/// One step from owned, validated inputs (GIL released while it runs); shared by
+/// `OnyshkoWinter.simulate` and `Scenario.simulate` (`scenario_py.rs`).
+pub(crate) fn run_with(
+    py: Python<'_>,
+    model: ow::OnyshkoWinter,
+    schedule: MomentSchedule,
+    init: &InitialState,
+    options: &SimOptions,
+) -> PyResult<PySimResult> {
+    let init = *init;
     let outcome = py.detach(|| {
-        let result = simulate(&model, &schedule, &init, &options)?;
+        let result = simulate(&model, &schedule, &init, options)?;
         let derived = derive_all(&result.trajectory, &model, &schedule, init.s);
         Ok::<_, gait_core::GaitError>((result, derived))
     });

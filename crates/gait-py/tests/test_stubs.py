@@ -69,16 +69,25 @@ def test_stub_signatures_match_runtime():
         if stub_args and stub_args[0] == "self":
             stub_args = stub_args[1:]
         stub_kwonly = [a.arg for a in node.args.kwonlyargs]
+        stub_kwargs = node.args.kwarg.arg if node.args.kwarg else None
         sig = inspect.signature(getattr(gaitdyn.OnyshkoWinter, node.name))
         params = [p for p in sig.parameters.values() if p.name != "self"]
-        runtime_args = [p.name for p in params if p.kind != p.KEYWORD_ONLY]
+        runtime_args = [
+            p.name for p in params if p.kind not in (p.KEYWORD_ONLY, p.VAR_KEYWORD)
+        ]
         runtime_kwonly = [p.name for p in params if p.kind == p.KEYWORD_ONLY]
-        assert (stub_args, stub_kwonly) == (runtime_args, runtime_kwonly), node.name
+        runtime_kwargs = next((p.name for p in params if p.kind == p.VAR_KEYWORD), None)
+        assert (stub_args, stub_kwonly, stub_kwargs) == (
+            runtime_args,
+            runtime_kwonly,
+            runtime_kwargs,
+        ), node.name
 
 
 def test_package_reexports_everything_public():
     runtime = {n for n in dir(_core) if _public(n)}
-    assert set(gaitdyn.__all__) == runtime
+    # Everything public in _core, plus the pure-Python helpers of __init__.py.
+    assert set(gaitdyn.__all__) == runtime | {"sweep_scenario"}
 
 
 def test_package_docstring_example_runs():

@@ -21,7 +21,23 @@ A step simulation and a parallel sweep:
 >>> table = gaitdyn.sweep(model, schedule, th, om, S=S, perturbations=[[], ["la:p1:+20%"]])
 >>> list(table["status"])
 ['fell', 'fell']
+
+Scenarios bundle the body, start state, moments and options (``Scenario.normal_walking()``,
+``Scenario.from_file(path)``); ``gaitdyn.simulate(scenario)`` runs one, and
+``gaitdyn.sweep_scenario(scenario, [[...], ...])`` runs perturbed variants in parallel:
+
+>>> sc = gaitdyn.Scenario.from_arrays(th, om, schedule, S=S)
+>>> gaitdyn.simulate(sc, t_max=0.5).status
+'fell'
+>>> gaitdyn.sweep_scenario(sc, [[], ["left_ankle:phase1:+20%"]], t_max=0.5)["status"].shape
+(2,)
+
+Plots (``gaitdyn.plot``, needs the ``plot`` extra) and a command line (``python -m gaitdyn
+--help``) sit on top.
 """
+
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, Optional
 
 from ._core import (
     MOMENT_NAMES,
@@ -33,8 +49,10 @@ from ._core import (
     MomentSchedule,
     OnyshkoWinter,
     Result,
+    Scenario,
     SimulationError,
     __version__,
+    simulate,
     sweep,
 )
 
@@ -48,7 +66,53 @@ __all__ = [
     "MomentSchedule",
     "OnyshkoWinter",
     "Result",
+    "Scenario",
     "SimulationError",
     "__version__",
+    "simulate",
     "sweep",
+    "sweep_scenario",
 ]
+
+#: Options of ``sweep`` that ``sweep_scenario`` takes from the scenario unless given.
+_SWEEP_OPTIONS = ("integrator", "rtol", "atol", "h", "t_max", "impact")
+
+
+def sweep_scenario(
+    scenario: Scenario,
+    perturbations: Sequence[Sequence[str]],
+    *,
+    threads: Optional[int] = None,
+    params: Optional[Sequence[Optional[Mapping[str, float]]]] = None,
+    progress: Optional[Callable[[int, int], object]] = None,
+    **options: Any,
+) -> dict:
+    """One step per variant of ``scenario`` (``gaitdyn.sweep`` with the scenario's body,
+    start state, schedule and options): variant ``i`` applies ``perturbations[i]`` (a list of
+    CLI-grammar strings, e.g. ``["left_ankle:phase1:+20%"]``) and the Table A1 overrides
+    ``params[i]``. ``options`` (``integrator, rtol, atol, h, t_max, impact``) replace the
+    scenario's. The scenario's ``h_max``, fall criteria and ``strict_contacts`` are not
+    passed (``sweep`` uses its defaults). Returns ``sweep``'s dict of numpy columns."""
+    if not isinstance(scenario, Scenario):
+        raise GaitValueError(f"scenario: expected a gaitdyn.Scenario, got {type(scenario).__name__}")
+    unknown = sorted(set(options) - set(_SWEEP_OPTIONS))
+    if unknown:
+        raise GaitValueError(
+            f"{unknown[0]}: unknown option (expected one of {', '.join(_SWEEP_OPTIONS)})"
+        )
+    base = scenario.options
+    kw = {k: base[k] for k in _SWEEP_OPTIONS}
+    kw.update({k: v for k, v in options.items() if v is not None})
+    return sweep(
+        scenario.model(),
+        scenario.schedule,
+        scenario.theta,
+        scenario.omega,
+        S=scenario.S,
+        phase=scenario.phase,
+        perturbations=perturbations,
+        params=params,
+        threads=threads,
+        progress=progress,
+        **kw,
+    )

@@ -17,10 +17,13 @@ __all__ = [
     "MomentSchedule",
     "OnyshkoWinter",
     "Result",
+    "Scenario",
     "SimulationError",
     "__version__",
     "_panic_for_tests",
     "_synthetic_step",
+    "_time_simulate",
+    "simulate",
     "sweep",
 ]
 
@@ -173,6 +176,9 @@ class OnyshkoWinter:
     ) -> Result:
         """One step (GIL released). ``phase`` defaults to 1, where ``S`` is required;
         ``record_dt=None`` records every integrator step; ``h`` is the fixed-step size."""
+    def simulate_scenario(self, scenario: Scenario, **options: Any) -> Result:
+        """The scenario's step (start, schedule, options) with this body; keywords as
+        ``Scenario.simulate``."""
     def make_consistent(
         self, theta: _ArrayLike, omega: _ArrayLike
     ) -> tuple[_FloatArray, _FloatArray, float, _ConsistencyReport]:
@@ -292,3 +298,71 @@ def _synthetic_step() -> tuple[MomentSchedule, _FloatArray, _FloatArray, float]:
 
 def _panic_for_tests(message: str) -> None:
     """Panic inside Rust (for tests: it must arrive as ``GaitError``)."""
+
+class _ScenarioOptions(TypedDict):
+    integrator: _Integrator
+    rtol: float
+    atol: float
+    h: float
+    h_max: float
+    t_max: float
+    record_dt: float | None | Literal["none"]
+    impact: _Impact
+    strict_contacts: bool
+    event_tol: float
+    max_steps: int
+
+@final
+class Scenario:
+    """Body (Table A1), initial state, moment schedule and options. Immutable.
+
+    Keyword options of ``simulate`` / ``with_options``: ``integrator, rtol, atol, h, h_max,
+    t_max, record_dt, impact, strict_contacts``; the others keep the scenario's values."""
+
+    @staticmethod
+    def normal_walking() -> Scenario: ...
+    @staticmethod
+    def from_file(path: str | PathLike[str]) -> Scenario: ...
+    @staticmethod
+    def from_toml(text: str) -> Scenario: ...
+    @staticmethod
+    def from_arrays(
+        theta: _ArrayLike,
+        omega: _ArrayLike,
+        schedule: MomentSchedule,
+        *,
+        S: float | None = None,
+        params: Mapping[str, float] | None = None,
+        phase: _Phase | None = None,
+    ) -> Scenario: ...
+    def to_file(self, path: str | PathLike[str]) -> None: ...
+    def to_toml(self) -> str: ...
+    @property
+    def theta(self) -> _FloatArray:
+        """(7,) rad."""
+    @property
+    def omega(self) -> _FloatArray:
+        """(7,) rad/s."""
+    @property
+    def S(self) -> float: ...
+    @property
+    def phase(self) -> int: ...
+    @property
+    def schedule(self) -> MomentSchedule: ...
+    @property
+    def params(self) -> dict[str, float]: ...
+    @property
+    def options(self) -> _ScenarioOptions: ...
+    def model(self) -> OnyshkoWinter: ...
+    def with_perturbations(self, perturbations: Sequence[str]) -> Scenario: ...
+    def with_schedule(self, schedule: MomentSchedule) -> Scenario: ...
+    def with_params(self, params: Mapping[str, float]) -> Scenario: ...
+    def with_options(self, **options: Any) -> Scenario: ...
+    def simulate(self, **options: Any) -> Result: ...
+    def __eq__(self, other: object) -> bool: ...
+
+def simulate(scenario: Scenario, **options: Any) -> Result:
+    """The scenario's step with its own parameters (``Scenario.simulate``)."""
+
+def _time_simulate(scenario: Scenario, repeats: int, **options: Any) -> list[float]:
+    """Seconds of each of ``repeats`` bare gait-core simulate calls (benchmarks)."""
