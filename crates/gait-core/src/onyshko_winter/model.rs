@@ -433,7 +433,19 @@ impl OnyshkoWinter {
     /// toe …, the gravitational forces on these segments, and the vertical force of the
     /// spring-damper"). Needs θ̈ from [`Self::accelerations`].
     pub fn floor_reactions(&self, phase: Phase, q: &Q, qd: &Q, qdd: &Q, s: f64) -> FloorReactions {
-        let trig = Trig::new(q);
+        self.floor_reactions_trig(phase, &Trig::new(q), qd, qdd, s)
+    }
+
+    /// [`Self::floor_reactions`] with the trigonometry already done.
+    pub fn floor_reactions_trig(
+        &self,
+        phase: Phase,
+        trig: &Trig,
+        qd: &Q,
+        qdd: &Q,
+        s: f64,
+    ) -> FloorReactions {
+        let trig = *trig;
         const RIGHT: [usize; 3] = [seg::RIGHT_FOOT, seg::RIGHT_SHANK, seg::RIGHT_THIGH];
         const LEFT: [usize; 4] = [seg::HAT, seg::LEFT_THIGH, seg::LEFT_SHANK, seg::LEFT_FOOT];
         const ALL: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
@@ -455,8 +467,7 @@ impl OnyshkoWinter {
     /// Phase 3: force of the right foot on the right shank at the ankle (N), from the
     /// accelerations of and gravity on the six segments the ankle carries.
     pub fn right_ankle_reaction(&self, q: &Q, qd: &Q, qdd: &Q) -> Vec2 {
-        let trig = Trig::new(q);
-        self.required_force(Phase::FootFlat, &[1, 2, 3, 4, 5, 6], &trig, qd, qdd)
+        self.required_force(Phase::FootFlat, &[1, 2, 3, 4, 5, 6], &Trig::new(q), qd, qdd)
     }
 
     /// Phase 3: net moment on the fixed right foot about its toe from everything but the

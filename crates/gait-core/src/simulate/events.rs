@@ -102,15 +102,8 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
     fn value(&mut self, t: f64, y: &State, sys: &mut PhaseSystem<'a>) -> Result<f64> {
         let q = y.fixed_rows::<7>(0);
         let model = sys.model;
-        let phase = sys.phase;
         Ok(match self.kind {
-            EventKind::LeftToeOff => {
-                let (q, qd, qdd) = sys.kinematics(t, y)?;
-                model
-                    .floor_reactions(phase, &q, &qd, &qdd, sys.s)
-                    .left
-                    .map_or(0.0, |f| f.y)
-            }
+            EventKind::LeftToeOff => sys.floor_reactions(t, y)?.left.map_or(0.0, |f| f.y),
             EventKind::RightFootFlat => q[0] - model.params().beta,
             EventKind::RightHeelOff => {
                 let (q, qd, qdd) = sys.kinematics(t, y)?;
@@ -126,10 +119,7 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
                 let l = sys.point(Point::LeftKnee, y).y;
                 r.min(l)
             }
-            EventKind::RightReactionNegative => {
-                let (q, qd, qdd) = sys.kinematics(t, y)?;
-                model.floor_reactions(phase, &q, &qd, &qdd, sys.s).right.y
-            }
+            EventKind::RightReactionNegative => sys.floor_reactions(t, y)?.right.y,
             EventKind::LeftToeBelowFloor => sys.point(Point::LeftToe, y).y,
         })
     }

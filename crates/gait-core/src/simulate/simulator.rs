@@ -160,8 +160,7 @@ fn run<I: Integrator<NY>>(
                 } => {
                     if let Ok(y_new) = solver.interpolate(t_new) {
                         if options.track_peak_grf {
-                            if let Ok((q, qd, qdd)) = observer_sys.kinematics(t_new, &y_new) {
-                                let r = model.floor_reactions(phase, &q, &qd, &qdd, s);
+                            if let Ok(r) = observer_sys.floor_reactions(t_new, &y_new) {
                                 peak_grf = peak_grf.max(r.right.y + r.left.map_or(0.0, |l| l.y));
                             }
                         }

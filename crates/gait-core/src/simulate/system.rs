@@ -7,7 +7,7 @@ use crate::integrate::OdeSystem;
 use crate::math::Vec2;
 use crate::math::Vector;
 use crate::onyshko_winter::chain::Trig;
-use crate::onyshko_winter::{Moments, OnyshkoWinter, Phase, Point, Q};
+use crate::onyshko_winter::{FloorReactions, Moments, OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::MomentSchedule;
 use crate::Result;
 
@@ -93,6 +93,16 @@ impl<'a> PhaseSystem<'a> {
         let trig = Trig::new(&q);
         self.cache.trig.set(Some((q, trig)));
         trig
+    }
+
+    /// Floor reactions at `(t, y)` (N), from the cached accelerations and trigonometry.
+    #[inline]
+    pub fn floor_reactions(&self, t: f64, y: &State) -> Result<FloorReactions> {
+        let (_, qd, qdd) = self.kinematics(t, y)?;
+        let trig = self.trig(y);
+        Ok(self
+            .model
+            .floor_reactions_trig(self.phase, &trig, &qd, &qdd, self.s))
     }
 
     /// Position of a named point at `y` (m).
