@@ -4,9 +4,9 @@
 //! reproducible. And a sweep of 10 000 perturbed variants of `fixtures::synthetic_step()` in
 //! which at least 10 % diverge or fall, each row still getting a status.
 //!
-//! Bounds: every Table A1 value × [0.5, 2] (log-uniform), with `alpha` also kept inside
-//! (beta, π) so the foot is a triangle, and `C`, `gamma` set from
-//! `FootGeometry::heel_to_cg()`, `.cg_angle()` so it closes.
+//! Bounds: every Table A1 value × [0.5, 2] (log-uniform), with `alpha` set so the flat
+//! foot's toe is on the floor, and `C`, `gamma` set from `FootGeometry::heel_to_cg()`,
+//! `.cg_angle()` so the triangle closes.
 //!
 //! The root package has no `rayon` dev-dependency, so the sweep runs on
 //! `std::thread::scope` workers over fixed chunks (rows stay in input order).
@@ -43,8 +43,9 @@ fn sim_options() -> SimOptions {
     }
 }
 
-/// `Params` from 22 numbers in [0, 1]: value × 0.5·4^u (so × [0.5, 2]), `alpha` clamped into
-/// (beta + 0.05, π − 0.05), then `C`, `gamma` from the foot triangle.
+/// `Params` from 22 numbers in [0, 1]: value × 0.5·4^u (so × [0.5, 2]); `alpha` then set so
+/// that the flat foot's toe is on the floor (2A sin α = B sin β, the exterior angle), and
+/// `C`, `gamma` from the foot triangle. NaN alpha when no such triangle exists (filtered).
 fn params_from(u: &[f64]) -> Params {
     let mut p = Params::table_a1();
     for (k, (name, value)) in Params::table_a1().entries().into_iter().enumerate() {
@@ -54,20 +55,22 @@ fn params_from(u: &[f64]) -> Params {
         let factor = 0.5 * 4f64.powf(u[k]);
         p.set(name, value * factor).unwrap();
     }
-    let (lo, hi) = (p.beta + 0.05, std::f64::consts::PI - 0.05);
-    p.alpha = p.alpha.clamp(lo, hi);
+    let sin_alpha = p.heel_to_ankle * p.beta.sin() / (2.0 * p.ankle_to_foot_cg);
+    p.alpha = std::f64::consts::PI - sin_alpha.asin();
     let foot = FootGeometry::new(&p);
     p.heel_to_foot_cg = foot.heel_to_cg();
     p.gamma = foot.cg_angle();
     p
 }
 
-/// Bounded parameters; those whose foot CG would lie below the sole (`gamma < 0`, which
-/// `Params::validate` rejects: A·sin α > B·sin β) are filtered out (≈ 15 %).
+/// Bounded parameters; draws with no closing foot triangle (B sin β > 2A) or an exterior
+/// angle not above β are filtered out.
 fn params_strategy() -> impl Strategy<Value = Params> {
     prop::collection::vec(0.0..=1.0f64, 22)
         .prop_map(|u| params_from(&u))
-        .prop_filter("foot CG below the sole (gamma < 0)", |p| p.gamma >= 0.0)
+        .prop_filter("no closing foot triangle", |p| {
+            p.alpha.is_finite() && p.alpha > p.beta && p.gamma >= 0.0
+        })
 }
 
 fn phase_strategy() -> impl Strategy<Value = Phase> {

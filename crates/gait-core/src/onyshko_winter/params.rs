@@ -116,6 +116,10 @@ impl Default for Params {
     }
 }
 
+/// Largest accepted height (m) of a flat foot's toe above or below the floor
+/// (`B sin β − 2A sin α`). Table A1 gives −0.15 mm; 2 mm still reads as a flat sole.
+pub const TOE_HEIGHT_TOLERANCE: f64 = 2e-3;
+
 /// Largest accepted distance (m) between the foot CG placed by `C, γ` from the heel and the
 /// ankle–toe midpoint. Table A1 closes to 0.17 mm; 2 mm still reads as the same foot.
 pub const FOOT_CG_TOLERANCE: f64 = 2e-3;
@@ -208,7 +212,8 @@ impl Params {
     }
 
     /// Check every field: finite; masses, lengths, inertias, `S_k` and `g` positive;
-    /// `f` non-negative; `0 < β < α < π`; and the foot triangle consistent with `C, γ`
+    /// `f` non-negative; `0 < β < α < π`; a flat foot's toe within
+    /// [`TOE_HEIGHT_TOLERANCE`] of the floor; and the foot triangle consistent with `C, γ`
     /// (foot CG within [`FOOT_CG_TOLERANCE`] of the ankle–toe midpoint).
     pub fn validate(&self) -> Result<()> {
         for (name, value) in self.entries() {
@@ -251,6 +256,17 @@ impl Params {
             ));
         }
         let foot = super::foot::FootGeometry::new(self);
+        if foot.toe.y.abs() > TOE_HEIGHT_TOLERANCE {
+            return Err(GaitError::invalid_parameter(
+                "alpha",
+                format!(
+                    "inconsistent foot triangle: with the sole flat the toe is {:.2} mm {} the floor (B sin(beta) − 2A sin(alpha); allowed ±{} mm): adjust alpha, A, B or beta",
+                    foot.toe.y.abs() * 1e3,
+                    if foot.toe.y > 0.0 { "above" } else { "below" },
+                    TOE_HEIGHT_TOLERANCE * 1e3
+                ),
+            ));
+        }
         let miss = foot.table_cg_discrepancy(self);
         if miss > FOOT_CG_TOLERANCE {
             return Err(GaitError::invalid_parameter(
@@ -401,6 +417,18 @@ mod tests {
         let mut p = Params::default();
         p.alpha = 0.5;
         assert!(p.validate().unwrap_err().to_string().contains("`alpha`"));
+
+        // A longer toe lever with C, γ made consistent: the toe would sink 8 cm.
+        let mut p = Params::default();
+        p.ankle_to_foot_cg = 0.2;
+        let foot = crate::onyshko_winter::FootGeometry::new(&p);
+        p.heel_to_foot_cg = foot.heel_to_cg();
+        p.gamma = foot.cg_angle();
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.contains("`alpha`") && msg.contains("below the floor"),
+            "{msg}"
+        );
 
         let text = Params::default()
             .to_json_string()

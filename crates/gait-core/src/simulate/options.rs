@@ -127,7 +127,7 @@ pub enum ImpactModel {
 
 /// When the model is said to fall (the step then ends with [`super::Status::Fell`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct FallCriteria {
     /// Largest HAT tilt from vertical, |θ4 − π/2| (rad). Default 1.0 (57°).
     pub max_hat_tilt: f64,
@@ -170,7 +170,7 @@ impl Default for Recording {
 
 /// Options of [`super::simulate`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimOptions {
     /// The integrator. Default DOPRI5, rtol 1e-8, atol 1e-10.
     pub integrator: IntegratorChoice,
