@@ -11,7 +11,7 @@
 
 use nalgebra::Cholesky;
 
-use super::chain::{Trig, N_SEG};
+use super::chain::{PointMap, Trig, N_SEG};
 use super::fast::{add_hip_spring, cholesky_solve_block, FastCoefficients};
 use super::foot::FootGeometry;
 use super::params::Params;
@@ -106,6 +106,47 @@ pub struct OnyshkoWinter {
     foot: FootGeometry,
     layouts: [PhaseLayout; 4],
     fast: [FastCoefficients; 4],
+    /// Per phase and [`Carried`] set: `(Σ_b m_b p_b as a point map, Σ_b m_b)`.
+    carried: [[(PointMap, f64); 4]; 4],
+}
+
+/// Sets of segments whose required external force the reactions need.
+#[derive(Clone, Copy, Debug)]
+enum Carried {
+    /// Right foot, shank, thigh (Phase 1's right chain).
+    RightLeg = 0,
+    /// HAT and the left leg (Phase 1's left chain).
+    LeftChain = 1,
+    /// Every segment.
+    All = 2,
+    /// The six segments above the right ankle.
+    AboveRightAnkle = 3,
+}
+
+impl Carried {
+    const SEGMENTS: [&'static [usize]; 4] = [
+        &[seg::RIGHT_FOOT, seg::RIGHT_SHANK, seg::RIGHT_THIGH],
+        &[seg::HAT, seg::LEFT_THIGH, seg::LEFT_SHANK, seg::LEFT_FOOT],
+        &[0, 1, 2, 3, 4, 5, 6],
+        &[1, 2, 3, 4, 5, 6],
+    ];
+}
+
+/// `(Σ_b m_b p_b, Σ_b m_b)` over `segments` of a layout.
+fn mass_weighted(layout: &PhaseLayout, segments: &[usize]) -> (PointMap, f64) {
+    let mut sum = PointMap::fixed(Vec2::zeros());
+    let mut mass = 0.0;
+    for &j in segments {
+        let m = layout.masses[j];
+        let cg = layout.point(Point::SEGMENT_CG[j]);
+        sum.origin += m * cg.origin;
+        sum.per_s += m * cg.per_s;
+        for k in 0..N_SEG {
+            sum.coef[k] += m * cg.coef[k];
+        }
+        mass += m;
+    }
+    (sum, mass)
 }
 
 impl OnyshkoWinter {
@@ -122,11 +163,15 @@ impl OnyshkoWinter {
         let fast = layouts
             .each_ref()
             .map(|l| FastCoefficients::new(&l.coefficients));
+        let carried = layouts
+            .each_ref()
+            .map(|l| Carried::SEGMENTS.map(|set| mass_weighted(l, set)));
         Ok(Self {
             params,
             foot,
             layouts,
             fast,
+            carried,
         })
     }
 
@@ -405,26 +450,11 @@ impl OnyshkoWinter {
         -self.params.hip_damping * gap_rate.norm_squared()
     }
 
-    /// `Σ_b m_b (a_b + g ŷ)` over the given segments: the external force they need (N).
-    fn required_force(
-        &self,
-        phase: Phase,
-        segments: &[usize],
-        trig: &Trig,
-        qd: &Q,
-        qdd: &Q,
-    ) -> Vec2 {
-        let layout = &self.layouts[phase.index()];
-        let g = Vec2::new(0.0, self.params.gravity);
-        segments
-            .iter()
-            .map(|&j| {
-                let a = layout
-                    .point(Point::SEGMENT_CG[j])
-                    .acceleration(trig, qd, qdd);
-                layout.masses[j] * (a + g)
-            })
-            .sum()
+    /// `Σ_b m_b (a_b + g ŷ)` over a set of segments: the external force they need (N).
+    /// One precomputed map `Σ_b m_b p_b` (7 rotations) instead of one per segment.
+    fn required_force(&self, phase: Phase, set: Carried, trig: &Trig, qd: &Q, qdd: &Q) -> Vec2 {
+        let (weighted, mass) = &self.carried[phase.index()][set as usize];
+        weighted.acceleration(trig, qd, qdd) + Vec2::new(0.0, mass * self.params.gravity)
     }
 
     /// Floor reactions from Newton's second law on the segments each contact carries
@@ -446,19 +476,18 @@ impl OnyshkoWinter {
         s: f64,
     ) -> FloorReactions {
         let trig = *trig;
-        const RIGHT: [usize; 3] = [seg::RIGHT_FOOT, seg::RIGHT_SHANK, seg::RIGHT_THIGH];
-        const LEFT: [usize; 4] = [seg::HAT, seg::LEFT_THIGH, seg::LEFT_SHANK, seg::LEFT_FOOT];
-        const ALL: [usize; 7] = [0, 1, 2, 3, 4, 5, 6];
         if phase == Phase::DoubleSupport {
             let (gap, gap_rate) = self.hip_gap_trig(&trig, qd, s);
             let on_left_hip = self.params.hip_stiffness * gap + self.params.hip_damping * gap_rate;
             FloorReactions {
-                right: self.required_force(phase, &RIGHT, &trig, qd, qdd) + on_left_hip,
-                left: Some(self.required_force(phase, &LEFT, &trig, qd, qdd) - on_left_hip),
+                right: self.required_force(phase, Carried::RightLeg, &trig, qd, qdd) + on_left_hip,
+                left: Some(
+                    self.required_force(phase, Carried::LeftChain, &trig, qd, qdd) - on_left_hip,
+                ),
             }
         } else {
             FloorReactions {
-                right: self.required_force(phase, &ALL, &trig, qd, qdd),
+                right: self.required_force(phase, Carried::All, &trig, qd, qdd),
                 left: None,
             }
         }
@@ -467,7 +496,13 @@ impl OnyshkoWinter {
     /// Phase 3: force of the right foot on the right shank at the ankle (N), from the
     /// accelerations of and gravity on the six segments the ankle carries.
     pub fn right_ankle_reaction(&self, q: &Q, qd: &Q, qdd: &Q) -> Vec2 {
-        self.required_force(Phase::FootFlat, &[1, 2, 3, 4, 5, 6], &Trig::new(q), qd, qdd)
+        self.required_force(
+            Phase::FootFlat,
+            Carried::AboveRightAnkle,
+            &Trig::new(q),
+            qd,
+            qdd,
+        )
     }
 
     /// Phase 3: net moment on the fixed right foot about its toe from everything but the
