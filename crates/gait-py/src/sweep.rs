@@ -7,8 +7,10 @@
 //!    variant is independent and deterministic, so the results do not depend on the thread
 //!    count. A panic inside one variant is caught and becomes that row's error.
 //! 3. After each chunk the GIL is taken back to call `progress(done, total)` and to check for
-//!    signals: Ctrl-C stops the sweep and raises `KeyboardInterrupt` (finished rows are
-//!    discarded). An exception raised by `progress` also stops the sweep.
+//!    signals: Ctrl-C stops the sweep after the running chunk and returns every row
+//!    finished so far; the rows not run have status `interrupted` (the `KeyboardInterrupt`
+//!    is consumed so that nothing computed is lost). An exception raised by `progress`
+//!    stops the sweep and propagates.
 //! 4. The rows become one dict of numpy columns, in input order.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -329,7 +331,14 @@ pub(crate) fn sweep<'py>(
         if let Some(callback) = progress {
             callback.call1((rows.len(), total))?;
         }
-        py.check_signals()?;
+        if py.check_signals().is_err() {
+            break;
+        }
+    }
+    while rows.len() < total {
+        let mut row = Row::error("not run: the sweep was interrupted (Ctrl-C)".to_owned());
+        row.status = "interrupted".to_owned();
+        rows.push(row);
     }
 
     // 4. Columns.

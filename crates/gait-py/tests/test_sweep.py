@@ -109,3 +109,29 @@ def test_empty_sweep(model, step):
     out = gaitdyn.sweep(model, schedule, theta, omega, S=S, perturbations=[])
     assert all(len(v) == 0 for v in out.values())
     assert out["final_theta"].shape == (0, 7)
+
+
+def test_ctrl_c_returns_the_finished_rows_and_marks_the_rest(step):
+    """SIGINT during a long sweep: it returns, finished rows intact, the rest "interrupted"."""
+    import os
+    import signal
+    import threading
+
+    schedule, theta, omega, S = step
+    n = 4000  # ≈ 1.5 ms each: several seconds in all, the signal comes after 0.3 s
+    perts = [[f"left_ankle:phase1:{k % 40 - 20:+d}%"] for k in range(n)]
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        table = gaitdyn.sweep(
+            gaitdyn.OnyshkoWinter(), schedule, theta, omega, S=S, perturbations=perts, threads=1
+        )
+    finally:
+        timer.cancel()
+    status = list(table["status"])
+    assert len(status) == n
+    assert "interrupted" in status, "the sweep finished before the signal"
+    first = status.index("interrupted")
+    assert first > 0 and all(s == "interrupted" for s in status[first:])
+    assert all(s != "interrupted" for s in status[:first])
+    assert all("interrupted" in e for e in table["error"][first:])

@@ -291,7 +291,8 @@ def sweep(
     """One step per variant, in parallel with the GIL released; rows in input order and
     independent of ``threads``. A variant with bad inputs gets status ``"error"`` and a
     message in ``error``. ``progress(done, total)`` is called after each chunk; Ctrl-C
-    raises KeyboardInterrupt (finished rows are discarded)."""
+    stops after the running chunk and returns every finished row, the others with status
+    ``"interrupted"``."""
 
 def _synthetic_step() -> tuple[MomentSchedule, _FloatArray, _FloatArray, float]:
     """A fast four-transition step of gait-core's fixtures (tests): (schedule, θ, θ̇, S)."""
