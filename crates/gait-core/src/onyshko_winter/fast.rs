@@ -1,6 +1,6 @@
 //! The allocation-free hot path of [`super::OnyshkoWinter::accelerations`]: plain fixed-size
 //! arrays, loops with constant bounds (fully unrolled, no bounds checks) and a hand-written
-//! Cholesky solve.
+//! `L D Lᵀ` solve.
 //!
 //! Written by hand because it is the simulator's inner loop: nalgebra's generic `Cholesky`
 //! and `(i, j)` indexing cost ≈ 3× more on these 3–7 sized systems. The public
@@ -103,8 +103,9 @@ pub fn add_hip_spring(
 }
 
 /// Solve the `N × N` diagonal block of `a` starting at `start` for the same rows of `b`, in
-/// place, by Cholesky `LLᵀ` (lower triangle of the block overwritten). `false` if the block
-/// is not positive definite (or not finite).
+/// place, by the square-root-free Cholesky factorisation `L D Lᵀ` (unit lower `L`): one
+/// division per column and no square roots, which are the latency-bound part of `L Lᵀ` at
+/// these sizes. `false` if the block is not positive definite (or not finite).
 #[inline(always)]
 #[allow(clippy::needless_range_loop)] // index loops read as the textbook algorithm
 pub fn cholesky_solve_block<const N: usize>(
@@ -112,49 +113,47 @@ pub fn cholesky_solve_block<const N: usize>(
     b: &mut [f64; N_SEG],
     start: usize,
 ) -> bool {
+    // l[i][k] (k < i) holds L; ld[i][k] = l[i][k]·d[k]; loops run over the full constant
+    // range with the triangle as a condition so that they unroll completely.
     let mut l = [[0.0f64; N]; N];
-    let mut x = [0.0f64; N];
-    for i in 0..N {
-        x[i] = b[start + i];
-        for j in 0..=i {
-            l[i][j] = a[start + i][start + j];
-        }
-    }
-    // Loops run over the full constant range with the triangle as a condition, so that the
-    // compiler unrolls them completely for each N (variable bounds cost ≈ 20 % here).
+    let mut ld = [[0.0f64; N]; N];
+    let mut inv_d = [0.0f64; N];
     for j in 0..N {
-        let mut d = l[j][j];
+        let mut dj = a[start + j][start + j];
         for k in 0..N {
             if k < j {
-                d -= l[j][k] * l[j][k];
+                dj -= l[j][k] * ld[j][k];
             }
         }
-        if d.is_nan() || d <= 0.0 {
+        if dj.is_nan() || dj <= 0.0 {
             return false;
         }
-        let d = d.sqrt();
-        l[j][j] = d;
-        let inv = 1.0 / d;
+        inv_d[j] = 1.0 / dj;
         for i in 0..N {
             if i > j {
-                let mut v = l[i][j];
+                let mut v = a[start + i][start + j];
                 for k in 0..N {
                     if k < j {
-                        v -= l[i][k] * l[j][k];
+                        v -= ld[i][k] * l[j][k];
                     }
                 }
-                l[i][j] = v * inv;
+                ld[i][j] = v;
+                l[i][j] = v * inv_d[j];
             }
         }
     }
+    let mut x = [0.0f64; N];
     for i in 0..N {
-        let mut v = x[i];
+        let mut v = b[start + i];
         for k in 0..N {
             if k < i {
                 v -= l[i][k] * x[k];
             }
         }
-        x[i] = v / l[i][i];
+        x[i] = v;
+    }
+    for i in 0..N {
+        x[i] *= inv_d[i];
     }
     for i in (0..N).rev() {
         let mut v = x[i];
@@ -163,7 +162,7 @@ pub fn cholesky_solve_block<const N: usize>(
                 v -= l[k][i] * x[k];
             }
         }
-        x[i] = v / l[i][i];
+        x[i] = v;
     }
     b[start..start + N].copy_from_slice(&x);
     true
