@@ -7,18 +7,21 @@
 //! Defaults: `WINTER_DIR = ../shared/data/winter` (or `$GAITDYN_WINTER_DIR`),
 //! `DATA_DIR = data/normal_walking`. Deterministic: the same inputs give the same files.
 //! Writes `moments_raw.csv`, `initial_state.toml` (from the Winter data) and
-//! `moments_tuned.csv`, `initial_state_tuned.toml` (the tuning result), plus `tuning.json`
-//! (settings, cost breakdown and the optimiser variables).
+//! `moments_phased.csv`, `initial_state_tuned.toml` (the tuning result: phase-indexed
+//! histories tuned by CMA-ES, see `gait_core::scenario::phased`), plus `tuning.json`
+//! (settings, cost breakdown and the optimiser variables). About 2 minutes.
 
 use std::path::PathBuf;
 
 use gait_core::onyshko_winter::{OnyshkoWinter, Phase, Q};
-use gait_core::scenario::tune::{tune, Problem, TuneConfig};
+use gait_core::scenario::phased::{
+    base_tables, phased_csv, schedule_of, tune_phased, PhasedConfig, PhasedProblem,
+};
 use gait_core::scenario::winter::{
     raw_initial_state, raw_moments, reference_trajectory, winter_step_time, Scaling, WinterData,
 };
-use gait_core::scenario::{moments_csv, InitialStateFile, Mismatch};
-use gait_core::simulate::{make_consistent, InitialState};
+use gait_core::scenario::{default_options, moments_csv, InitialStateFile, Mismatch};
+use gait_core::simulate::{make_consistent, simulate, InitialState, IntegratorChoice, Recording};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -35,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let model = OnyshkoWinter::table_a1();
     let params = model.params().clone();
-    let config = TuneConfig::default();
+    let config = PhasedConfig::default();
     let data = WinterData::from_dir(&winter_dir)?;
     let scaling = Scaling::dynamic_similarity(&params, &data, config.step_time);
     println!(
@@ -93,41 +96,60 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let raw = raw_moments(&data, &scaling);
     std::fs::write(data_dir.join("moments_raw.csv"), moments_csv(&raw))?;
 
-    // 3. Tuning.
-    let reference = reference_trajectory(&data, &scaling, 1.3 * config.step_time, config.track_dt);
-    let problem = Problem {
+    // 3. Tuning: phase-indexed histories, CMA-ES.
+    let base = base_tables(&raw, phase_starts(&config), config.step_time);
+    let problem = PhasedProblem {
         model: model.clone(),
-        raw,
+        base,
         initial,
+        reference: (config.w_track > 0.0).then(|| {
+            reference_trajectory(&data, &scaling, 1.3 * config.step_time, config.track_dt)
+        }),
         config,
-        reference: Some(reference),
     };
-    let e0 = problem.evaluate(&vec![0.0; problem.dim()])?;
+    let x0 = vec![0.0; problem.dim()];
+    let e0 = problem.evaluate(&x0)?;
     println!("raw: cost {:.2}\n{}", e0.cost, e0.summary.event_table());
     let t = std::time::Instant::now();
-    let result = tune(&problem, None, |run, h, f| {
-        println!(
-            "run {run} (horizon {h:?}): cost {f:.4} ({:.1} s)",
-            t.elapsed().as_secs_f64()
-        )
+    let mut last_print = 0.0;
+    let result = tune_phased(&problem, None, |run, g, f| {
+        let el = t.elapsed().as_secs_f64();
+        if el - last_print > 5.0 {
+            last_print = el;
+            println!("run {run} generation {g}: best cost {f:.4} ({el:.1} s)");
+        }
     })?;
     let b = &result.best;
     println!(
-        "tuned: cost {:.4} (track {:.3}, timing {:.3}, structure {:.3}, state {:.3}, contact {:.3}, size {:.3}); {} simulations\n{}",
-        b.cost, b.track, b.timing, b.structure, b.state, b.contact, b.size, result.evals, b.summary.event_table()
+        "tuned: cost {:.4} (track {:.3}, timing {:.3}, structure {:.3}, state {:.3}, contact {:.3}, size {:.3}, robust {:.3}); {} simulations, {:.1} s\n{}",
+        b.cost, b.track, b.timing, b.structure, b.state, b.contact, b.size, b.robust, result.evals,
+        t.elapsed().as_secs_f64(), b.summary.event_table()
     );
     let initial_tuned = problem.initial_state(&result.x)?;
-    let m = Mismatch::of(
-        &params,
-        &initial_tuned,
-        &b.summary.final_theta,
-        &b.summary.final_omega,
-    );
-    println!("{}", m.table(&params, &initial_tuned));
-    std::fs::write(
-        data_dir.join("moments_tuned.csv"),
-        moments_csv(&problem.rows(&result.x)),
-    )?;
+    let tables = problem.tables(&result.x);
+    // Check with the shipped options (rtol 1e-8) and at 1e-10.
+    let schedule = schedule_of(&tables)?;
+    for rtol in [1e-8, 1e-10] {
+        let mut o = default_options();
+        o.integrator = IntegratorChoice::Dopri5 {
+            rtol,
+            atol: rtol * 1e-2,
+            h_max: 5e-3,
+        };
+        o.recording = Recording::None;
+        let r = simulate(&model, &schedule, &initial_tuned, &o)?;
+        println!("check at rtol {rtol:e}:\n{}", r.summary.event_table());
+        if rtol == 1e-8 {
+            let m = Mismatch::of(
+                &params,
+                &initial_tuned,
+                &r.summary.final_theta,
+                &r.summary.final_omega,
+            );
+            println!("{}", m.table(&params, &initial_tuned));
+        }
+    }
+    std::fs::write(data_dir.join("moments_phased.csv"), phased_csv(&tables))?;
     let tuned_file = InitialStateFile {
         step_time: problem.config.step_time,
         initial: initial_tuned,
@@ -150,4 +172,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         serde_json::to_string_pretty(&json)?,
     )?;
     Ok(())
+}
+
+/// Nominal phase starts (% of T): 0 and the target times of LTO, RFF, RHO.
+fn phase_starts(c: &PhasedConfig) -> [f64; 4] {
+    [
+        0.0,
+        c.targets_percent[0],
+        c.targets_percent[1],
+        c.targets_percent[2],
+    ]
 }

@@ -2,16 +2,18 @@
 //!
 //! [`Scenario::normal_walking`] is the embedded normal-walking step of Onyshko & Winter (1980)
 //! built from Winter's gait-lab data (Appendix A of *Biomechanics and Motor Control of Human
-//! Movement*; see [`winter`]) and tuned automatically ([`tune`]) towards a full step. **Status:**
-//! the shipped tuning reaches LTO → RFF → RHO in order but falls (hip low) at 0.558 s before
-//! LHS; the aim is that the model walks one
-//! step RHS → LHS. The files live in the workspace's `data/normal_walking/`:
+//! Movement*; see [`winter`]) as phase-indexed histories ([`phased`]: a
+//! [`MomentSchedule::PerPhase`] with phase-relative time) tuned by CMA-ES ([`cma`]).
+//! **Status:** open loop, at rtol 1e-6 … 1e-10, the shipped step completes LTO 9.0 % →
+//! RFF 13.3 % → RHO 57.7 % → LHS 103.1 % of 0.55 s (LHS at 0.5673 s), but only formally:
+//! the posture at LHS is collapsed (hip below 0.7 m, left thigh and foot rotated through a
+//! full turn, mirrored-state RMS mismatch 304°, 962°/s). The files live in the workspace's `data/normal_walking/`:
 //!
 //! | file | what |
 //! |---|---|
 //! | `moments_raw.csv` | Winter's A.5 moments over one step, right side frames 28 → 62.5, left side shifted by half a stride, × (79.9/56.7)·(L_model/L_winter); percent of step |
 //! | `initial_state.toml` | Winter's A.3 angles/velocities at right heel contact, made consistent with double support |
-//! | `moments_tuned.csv`, `initial_state_tuned.toml` | the tuned result, embedded at compile time (`include_str!`) |
+//! | `moments_phased.csv`, `initial_state_tuned.toml` | the tuned result (`phase,t_s,…`: time since the phase began), embedded at compile time (`include_str!`) |
 //!
 //! `cargo run --release --example tune_normal_walking` regenerates all four from the Winter
 //! tables (deterministic); `cargo run --release --example walk -- OUT_DIR` simulates it.
@@ -24,7 +26,10 @@
 //! [options]           # SimOptions (all keys optional)
 //! ```
 
+pub mod cma;
+pub mod driven;
 pub mod nelder_mead;
+pub mod phased;
 pub mod svg;
 pub mod tune;
 pub mod winter;
@@ -38,12 +43,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{GaitError, Result};
 use crate::onyshko_winter::{OnyshkoWinter, Params, Phase};
-use crate::schedule::{Interpolation, MomentSchedule, MomentTable};
+use crate::schedule::MomentSchedule;
 use crate::simulate::{simulate, InitialState, IntegratorChoice, Recording, SimOptions, SimResult};
 
-/// The tuned moment table, embedded.
+/// The tuned phase-indexed moment histories (`phase,t_s,M_ra…M_la`, time since the phase
+/// began; see [`phased`]), embedded.
 pub const NORMAL_WALKING_MOMENTS_CSV: &str =
-    include_str!("../../../../data/normal_walking/moments_tuned.csv");
+    include_str!("../../../../data/normal_walking/moments_phased.csv");
 /// The tuned initial state, embedded.
 pub const NORMAL_WALKING_INITIAL_TOML: &str =
     include_str!("../../../../data/normal_walking/initial_state_tuned.toml");
@@ -123,16 +129,11 @@ impl Scenario {
             NORMAL_WALKING_INITIAL_TOML,
             "initial_state_tuned.toml",
         )?;
-        let table = MomentTable::from_csv_reader(
-            NORMAL_WALKING_MOMENTS_CSV.as_bytes(),
-            "moments_tuned.csv",
-            Interpolation::Linear,
-            Some(init.step_time),
-        )?;
+        let tables = phased::parse_phased_csv(NORMAL_WALKING_MOMENTS_CSV, "moments_phased.csv")?;
         Ok(Self {
             params: Params::table_a1(),
             initial: init.initial,
-            schedule: MomentSchedule::Table(table),
+            schedule: phased::schedule_of(&tables)?,
             options: default_options(),
         })
     }

@@ -28,7 +28,6 @@ fn embedded_files_parse() {
 }
 
 #[test]
-#[ignore = "the shipped tuning does not reach LHS yet (falls at 0.558 s after LTO, RFF, RHO)"]
 fn default_completes_a_step_with_all_events_in_order() {
     let sc = Scenario::normal_walking().unwrap();
     let s = run(&sc);
@@ -46,7 +45,7 @@ fn default_completes_a_step_with_all_events_in_order() {
 }
 
 #[test]
-#[ignore = "needs a default that completes the step"]
+#[ignore = "does not hold for the shipped default: +20 % M_la in Phase 1 falls (hip low) at 0.605 s after LTO, RFF, RHO, later than the default LHS at 0.567 s"]
 fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     let sc = Scenario::normal_walking().unwrap();
     let base = run(&sc);
@@ -70,6 +69,115 @@ fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
         "default {t0} s, perturbed {t1} s\n{}",
         pert.event_table()
     );
+}
+
+fn event(s: &crate::simulate::Summary, k: EventKind) -> f64 {
+    s.event_time(k)
+        .unwrap_or_else(|| panic!("no {k:?}\n{}", s.event_table()))
+}
+
+fn perturbed(sc: &Scenario, p: Perturbation) -> crate::simulate::Summary {
+    run(&sc.with_schedule(sc.schedule.clone().perturbed(vec![p]).unwrap()))
+}
+
+/// Paper: "with less left ankle moment in late push-off the body does not progress over the
+/// right leg … the step ends early and short". Here: M_la × 0.8 over the second half of
+/// Phase 1 (the left push-off) gives a shorter step (step time or length).
+#[test]
+fn less_left_ankle_moment_in_late_push_off_shortens_the_step() {
+    let sc = Scenario::normal_walking().unwrap();
+    let base = run(&sc);
+    let t_lto = event(&base, EventKind::LeftToeOff);
+    let pert = perturbed(
+        &sc,
+        Perturbation {
+            joint: 5,
+            window: Window::Time {
+                start: 0.5 * t_lto,
+                end: t_lto + 0.05,
+            },
+            scale: 0.8,
+            offset: 0.0,
+        },
+    );
+    assert!(
+        pert.step_time < base.step_time || pert.step_length < base.step_length,
+        "default {} s / {} m, perturbed {} s / {} m\n{}",
+        base.step_time,
+        base.step_length,
+        pert.step_time,
+        pert.step_length,
+        pert.event_table()
+    );
+}
+
+/// Paper: "more right ankle dorsiflexion moment after right heel contact delays foot flat".
+/// Here: M_ra + 10 N·m (dorsiflexor, M_ra larger) from RHS until the default's RFF delays RFF.
+#[test]
+fn more_right_ankle_dorsiflexion_after_heel_contact_delays_foot_flat() {
+    let sc = Scenario::normal_walking().unwrap();
+    let base = run(&sc);
+    let t_rff = event(&base, EventKind::RightFootFlat);
+    let pert = perturbed(
+        &sc,
+        Perturbation {
+            joint: 0,
+            window: Window::Time {
+                start: 0.0,
+                end: t_rff + 0.05,
+            },
+            scale: 1.0,
+            offset: 10.0,
+        },
+    );
+    let t1 = pert
+        .event_time(EventKind::RightFootFlat)
+        .unwrap_or(f64::INFINITY);
+    assert!(
+        t1 > t_rff,
+        "default {t_rff} s, perturbed {t1} s\n{}",
+        pert.event_table()
+    );
+}
+
+/// Paper: "more initial left ankle moment raises the floor reaction force". Here: M_la × 1.2
+/// in Phase 1 raises `summary.peak_vertical_grf`.
+#[test]
+fn more_initial_left_ankle_moment_raises_the_peak_floor_reaction() {
+    let sc = Scenario::normal_walking().unwrap();
+    let base = run(&sc);
+    let pert = perturbed(
+        &sc,
+        Perturbation {
+            joint: 5,
+            window: Window::Phase(Phase::DoubleSupport),
+            scale: 1.2,
+            offset: 0.0,
+        },
+    );
+    assert!(
+        pert.peak_vertical_grf > base.peak_vertical_grf,
+        "default {} N, perturbed {} N",
+        base.peak_vertical_grf,
+        pert.peak_vertical_grf
+    );
+}
+
+#[test]
+fn phased_csv_round_trip() {
+    let sc = Scenario::normal_walking().unwrap();
+    let tables = phased::parse_phased_csv(NORMAL_WALKING_MOMENTS_CSV, "m.csv").unwrap();
+    let again = phased::parse_phased_csv(&phased::phased_csv(&tables), "m.csv").unwrap();
+    assert_eq!(tables, again);
+    assert!(matches!(
+        sc.schedule,
+        MomentSchedule::PerPhase {
+            relative_time: true,
+            ..
+        }
+    ));
+    let bad = "phase,t_s,a,b,c,d,e,f\n5,0,0,0,0,0,0,0\n";
+    assert!(phased::parse_phased_csv(bad, "m.csv").is_err());
 }
 
 #[test]
