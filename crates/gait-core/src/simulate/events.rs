@@ -7,7 +7,7 @@
 //! | RFF | right foot angle from flat, θ1 − β | falling | 1, 2 | → Phase 3 (from 1: deferred to LTO) |
 //! | RHO | net moment on the fixed right foot about the toe | falling | 3 | → Phase 4 |
 //! | LHS | left heel height | falling | 2, 3, 4 | step completed |
-//! | FALL | HAT tilt, hip height, knee height against limits | — | all | step ends, fell |
+//! | FALL | HAT tilt, hip height, knee height against limits; a shank or thigh pointing down | — | all | step ends, fell |
 //! | diagnostics | vertical reaction at a right-foot pin; swing toe height | falling | all / 2–4 | reported |
 //!
 //! The paper checks "every integration interval"; here the sign change found at the end of a
@@ -47,6 +47,10 @@ pub enum EventKind {
     /// A knee below the floor.
     #[serde(rename = "FALL_KNEE_BELOW_FLOOR")]
     FallKneeBelowFloor,
+    /// A shank or thigh turned past horizontal to point down the body (sin θ < 0): the leg
+    /// has folded over or is spinning.
+    #[serde(rename = "FALL_LEG_INVERTED")]
+    FallLegInverted,
     /// The vertical floor reaction at a right-foot pin became negative (the floor would
     /// have to pull).
     #[serde(rename = "RIGHT_REACTION_NEGATIVE")]
@@ -67,6 +71,7 @@ impl EventKind {
             EventKind::FallHatTilt => "FALL_HAT_TILT",
             EventKind::FallHipLow => "FALL_HIP_LOW",
             EventKind::FallKneeBelowFloor => "FALL_KNEE_BELOW_FLOOR",
+            EventKind::FallLegInverted => "FALL_LEG_INVERTED",
             EventKind::RightReactionNegative => "RIGHT_REACTION_NEGATIVE",
             EventKind::LeftToeBelowFloor => "LEFT_TOE_BELOW_FLOOR",
         }
@@ -76,7 +81,10 @@ impl EventKind {
     pub fn is_fall(self) -> bool {
         matches!(
             self,
-            EventKind::FallHatTilt | EventKind::FallHipLow | EventKind::FallKneeBelowFloor
+            EventKind::FallHatTilt
+                | EventKind::FallHipLow
+                | EventKind::FallKneeBelowFloor
+                | EventKind::FallLegInverted
         )
     }
 
@@ -119,6 +127,14 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
                 let l = sys.point(Point::LeftKnee, y).y;
                 r.min(l)
             }
+            EventKind::FallLegInverted => {
+                let trig = sys.trig(y);
+                // θ2, θ3 (right shank, thigh), θ5, θ6 (left thigh, shank).
+                [1, 2, 4, 5]
+                    .iter()
+                    .map(|&j| trig.sin[j])
+                    .fold(f64::INFINITY, f64::min)
+            }
             EventKind::RightReactionNegative => sys.floor_reactions(t, y)?.right.y,
             EventKind::LeftToeBelowFloor => sys.point(Point::LeftToe, y).y,
         })
@@ -136,6 +152,9 @@ pub fn watched(phase: Phase, fall: FallCriteria, strict_contacts: bool) -> Vec<E
     kinds.extend([EventKind::FallHatTilt, EventKind::FallHipLow]);
     if fall.knee_below_floor {
         kinds.push(EventKind::FallKneeBelowFloor);
+    }
+    if fall.leg_inverted {
+        kinds.push(EventKind::FallLegInverted);
     }
     kinds.push(EventKind::RightReactionNegative);
     if phase != Phase::DoubleSupport {

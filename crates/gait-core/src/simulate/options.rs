@@ -135,6 +135,11 @@ pub struct FallCriteria {
     pub min_hip_height: f64,
     /// End the step when a knee goes below the floor. Default true.
     pub knee_below_floor: bool,
+    /// End the step when a shank or thigh turns past horizontal to point down the body
+    /// (its angle leaves (0, π)): a folded or spinning leg is not walking. Default false
+    /// (opt-in): the synthetic test step of `simulate::fixtures` and the provisional default
+    /// scenario both fold a leg; turn it on for physiological studies and for tuning.
+    pub leg_inverted: bool,
 }
 
 impl Default for FallCriteria {
@@ -143,6 +148,7 @@ impl Default for FallCriteria {
             max_hat_tilt: 1.0,
             min_hip_height: 0.4,
             knee_below_floor: true,
+            leg_inverted: false,
         }
     }
 }

@@ -286,3 +286,40 @@ fn dopri5_converges_at_order_five_and_with_tolerance() {
     );
     assert!(adaptive[2] < 1e-9, "{adaptive:?}");
 }
+
+/// The opt-in folded-leg criterion: the synthetic step (constant moments) completes
+/// formally, but a leg segment turns past horizontal on the way; with the criterion on it is
+/// a fall, at the first time any of sin θ2, sin θ3, sin θ5, sin θ6 reaches zero.
+#[test]
+fn folded_leg_is_a_fall_when_asked() {
+    let (model, schedule, init) = synthetic_step();
+    let mut options = SimOptions {
+        recording: Recording::Steps,
+        ..SimOptions::default()
+    };
+    options.fall.leg_inverted = true;
+    let result = simulate(&model, &schedule, &init, &options).unwrap();
+    assert!(
+        matches!(&result.summary.status, Status::Fell { reason } if reason.contains("FALL_LEG_INVERTED")),
+        "{:?}",
+        result.summary.status
+    );
+    let t_fall = result.summary.step_time;
+    // Up to the fall every shank and thigh points up the body.
+    for s in result
+        .trajectory
+        .samples
+        .iter()
+        .filter(|s| s.t < t_fall - 1e-9)
+    {
+        for j in [1, 2, 4, 5] {
+            assert!(s.y[j].sin() > 0.0, "segment {j} at t = {}", s.t);
+        }
+    }
+    let (q_end, _) = split(&result.trajectory.samples.last().unwrap().y);
+    let min_sin = [1, 2, 4, 5]
+        .iter()
+        .map(|&j| q_end[j].sin())
+        .fold(f64::INFINITY, f64::min);
+    assert!(min_sin.abs() < 1e-9, "fall located at sin θ = {min_sin}");
+}
