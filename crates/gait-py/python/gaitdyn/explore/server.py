@@ -177,8 +177,10 @@ def _scenario_options(sc: Any) -> tuple[dict[str, Any], float | None]:
 
 
 def load_base_scenario() -> BaseScenario:
-    """``gaitdyn.Scenario.normal_walking()`` if the binding exists and its step completes;
-    otherwise gait-core's synthetic four-transition step (``gaitdyn._core._synthetic_step``)."""
+    """``gaitdyn.Scenario.normal_walking()`` if the binding exists and its step completes as
+    a walk (every shank and thigh keeps pointing up the body, i.e. no folded or spinning
+    leg); otherwise gait-core's synthetic four-transition step
+    (``gaitdyn._core._synthetic_step``)."""
     scenario_cls = getattr(gaitdyn, "Scenario", None)
     if scenario_cls is None:
         fb = _synthetic()
@@ -207,6 +209,13 @@ def load_base_scenario() -> BaseScenario:
         return _with_note(_synthetic(), f"Scenario.normal_walking() failed ({e})")
     if res.status != "completed":
         why = f"Scenario.normal_walking() does not complete a step (status {res.status})"
+        return _with_note(_synthetic(), why)
+    legs = np.sin(np.asarray(res.theta)[:, [1, 2, 4, 5]])
+    if legs.size and float(legs.min()) <= 0.0:
+        why = (
+            "Scenario.normal_walking() is provisional: it completes the step but a leg "
+            "folds past horizontal on the way (see the README, 'The default step')"
+        )
         return _with_note(_synthetic(), why)
     return base
 
