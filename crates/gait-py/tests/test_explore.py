@@ -423,6 +423,11 @@ def test_uses_scenario_when_it_completes(monkeypatch):
             return Sc()
 
     monkeypatch.setattr(gaitdyn, "Scenario", Good, raising=False)
+    # The synthetic step folds a leg on the way, so it is not credible as a walk...
+    b = explore.load_base_scenario()
+    assert b.fallback and "folds" in b.note
+    # ...and is used once the walk check passes.
+    monkeypatch.setattr(srv_mod, "_walks_without_folding", lambda res: True)
     b = explore.load_base_scenario()
     assert not b.fallback and b.name == "normal_walking" and b.note == ""
 

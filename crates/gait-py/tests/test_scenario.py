@@ -24,7 +24,7 @@ def test_normal_walking_properties(default):
     assert default.theta.shape == (7,) and default.omega.shape == (7,)
     assert default.phase == 1 and 0.1 < default.S < 1.0
     assert set(default.params) == set(gaitdyn.PARAM_NAMES)
-    assert default.schedule.kind == "table"
+    assert default.schedule.kind == "per_phase"  # phase-relative tables (scenario/phased.rs)
     assert default.options["integrator"] == "dopri5"
     assert default.options["record_dt"] == pytest.approx(1e-3)
     assert "Scenario phase 1" in repr(default)

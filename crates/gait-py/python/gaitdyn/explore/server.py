@@ -210,14 +210,19 @@ def load_base_scenario() -> BaseScenario:
     if res.status != "completed":
         why = f"Scenario.normal_walking() does not complete a step (status {res.status})"
         return _with_note(_synthetic(), why)
-    legs = np.sin(np.asarray(res.theta)[:, [1, 2, 4, 5]])
-    if legs.size and float(legs.min()) <= 0.0:
+    if not _walks_without_folding(res):
         why = (
             "Scenario.normal_walking() is provisional: it completes the step but a leg "
             "folds past horizontal on the way (see the README, 'The default step')"
         )
         return _with_note(_synthetic(), why)
     return base
+
+
+def _walks_without_folding(res) -> bool:
+    """Every shank and thigh (θ2, θ3, θ5, θ6) keeps pointing up the body (sin θ > 0)."""
+    legs = np.sin(np.asarray(res.theta)[:, [1, 2, 4, 5]])
+    return legs.size == 0 or float(legs.min()) > 0.0
 
 
 def _with_note(b: BaseScenario, why: str) -> BaseScenario:
