@@ -11,9 +11,6 @@
 
 use super::fixed_step::FixedStep;
 use super::tableau::ExplicitTableau;
-use super::{DenseOutput, Integrator, OdeSystem, Stats, StepOutcome};
-use crate::math::Vector;
-use crate::Result;
 
 /// The one-stage tableau of forward Euler: `c = [0]`, `b = [1]`.
 pub const EULER_TABLEAU: ExplicitTableau<1> = ExplicitTableau {
@@ -49,57 +46,4 @@ pub struct Euler<const N: usize> {
     core: FixedStep<N>,
 }
 
-impl<const N: usize> Euler<N> {
-    /// Forward Euler with step `h` (s).
-    ///
-    /// # Errors
-    /// `InvalidArgument` unless `h` is positive and finite.
-    pub fn new(h: f64) -> Result<Self> {
-        Ok(Self {
-            core: FixedStep::new(h)?,
-        })
-    }
-
-    /// The step size (s).
-    #[must_use]
-    pub fn h(&self) -> f64 {
-        self.core.h()
-    }
-}
-
-impl<const N: usize> DenseOutput<N> for Euler<N> {
-    fn last_step(&self) -> Option<(f64, f64)> {
-        self.core.last_step()
-    }
-
-    fn interpolate(&self, t: f64) -> Result<Vector<N>> {
-        self.core.interpolate(t)
-    }
-}
-
-impl<const N: usize> Integrator<N> for Euler<N> {
-    fn init<S: OdeSystem<N> + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &Vector<N>,
-    ) -> Result<()> {
-        self.core.init(sys, t0, y0)
-    }
-
-    fn step<S: OdeSystem<N> + ?Sized>(&mut self, sys: &mut S, t_max: f64) -> Result<StepOutcome> {
-        self.core.step(&EULER_TABLEAU, sys, t_max)
-    }
-
-    fn t(&self) -> f64 {
-        self.core.t()
-    }
-
-    fn y(&self) -> &Vector<N> {
-        self.core.y()
-    }
-
-    fn stats(&self) -> Stats {
-        self.core.stats()
-    }
-}
+super::fixed_step::fixed_step_method!(Euler, EULER_TABLEAU, "Forward Euler");

@@ -244,3 +244,71 @@ mod tests {
         }
     }
 }
+
+/// The constructor, [`DenseOutput`](super::DenseOutput) and [`Integrator`](super::Integrator)
+/// of a fixed-step method `$name` (a struct with one field `core: FixedStep<N>`) stepping with
+/// `$tableau`: everything delegates to [`FixedStep`], so Euler and RK4 differ only in their
+/// tableau.
+macro_rules! fixed_step_method {
+    ($name:ident, $tableau:expr, $what:literal) => {
+        impl<const N: usize> $name<N> {
+            #[doc = concat!($what, " with step `h` (s).")]
+            ///
+            /// # Errors
+            /// `InvalidArgument` unless `h` is positive and finite.
+            pub fn new(h: f64) -> $crate::Result<Self> {
+                Ok(Self {
+                    core: $crate::integrate::fixed_step::FixedStep::new(h)?,
+                })
+            }
+
+            /// The step size (s).
+            #[must_use]
+            pub fn h(&self) -> f64 {
+                self.core.h()
+            }
+        }
+
+        impl<const N: usize> $crate::integrate::DenseOutput<N> for $name<N> {
+            fn last_step(&self) -> Option<(f64, f64)> {
+                self.core.last_step()
+            }
+
+            fn interpolate(&self, t: f64) -> $crate::Result<$crate::math::Vector<N>> {
+                self.core.interpolate(t)
+            }
+        }
+
+        impl<const N: usize> $crate::integrate::Integrator<N> for $name<N> {
+            fn init<S: $crate::integrate::OdeSystem<N> + ?Sized>(
+                &mut self,
+                sys: &mut S,
+                t0: f64,
+                y0: &$crate::math::Vector<N>,
+            ) -> $crate::Result<()> {
+                self.core.init(sys, t0, y0)
+            }
+
+            fn step<S: $crate::integrate::OdeSystem<N> + ?Sized>(
+                &mut self,
+                sys: &mut S,
+                t_max: f64,
+            ) -> $crate::Result<$crate::integrate::StepOutcome> {
+                self.core.step(&$tableau, sys, t_max)
+            }
+
+            fn t(&self) -> f64 {
+                self.core.t()
+            }
+
+            fn y(&self) -> &$crate::math::Vector<N> {
+                self.core.y()
+            }
+
+            fn stats(&self) -> $crate::integrate::Stats {
+                self.core.stats()
+            }
+        }
+    };
+}
+pub(crate) use fixed_step_method;

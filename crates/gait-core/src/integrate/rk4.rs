@@ -13,9 +13,6 @@
 
 use super::fixed_step::FixedStep;
 use super::tableau::ExplicitTableau;
-use super::{DenseOutput, Integrator, OdeSystem, Stats, StepOutcome};
-use crate::math::Vector;
-use crate::Result;
 
 /// The tableau of the classic Runge–Kutta method (Hairer–Nørsett–Wanner Table II.1.2).
 pub const RK4_TABLEAU: ExplicitTableau<4> = ExplicitTableau {
@@ -57,60 +54,7 @@ pub struct Rk4<const N: usize> {
     core: FixedStep<N>,
 }
 
-impl<const N: usize> Rk4<N> {
-    /// RK4 with step `h` (s).
-    ///
-    /// # Errors
-    /// `InvalidArgument` unless `h` is positive and finite.
-    pub fn new(h: f64) -> Result<Self> {
-        Ok(Self {
-            core: FixedStep::new(h)?,
-        })
-    }
-
-    /// The step size (s).
-    #[must_use]
-    pub fn h(&self) -> f64 {
-        self.core.h()
-    }
-}
-
-impl<const N: usize> DenseOutput<N> for Rk4<N> {
-    fn last_step(&self) -> Option<(f64, f64)> {
-        self.core.last_step()
-    }
-
-    fn interpolate(&self, t: f64) -> Result<Vector<N>> {
-        self.core.interpolate(t)
-    }
-}
-
-impl<const N: usize> Integrator<N> for Rk4<N> {
-    fn init<S: OdeSystem<N> + ?Sized>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &Vector<N>,
-    ) -> Result<()> {
-        self.core.init(sys, t0, y0)
-    }
-
-    fn step<S: OdeSystem<N> + ?Sized>(&mut self, sys: &mut S, t_max: f64) -> Result<StepOutcome> {
-        self.core.step(&RK4_TABLEAU, sys, t_max)
-    }
-
-    fn t(&self) -> f64 {
-        self.core.t()
-    }
-
-    fn y(&self) -> &Vector<N> {
-        self.core.y()
-    }
-
-    fn stats(&self) -> Stats {
-        self.core.stats()
-    }
-}
+super::fixed_step::fixed_step_method!(Rk4, RK4_TABLEAU, "RK4");
 
 #[cfg(test)]
 mod tests {
