@@ -210,41 +210,6 @@ impl<const N: usize> FixedStep<N> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The Hermite cubic reproduces cubics exactly: y = t³ − 2t, f = 3t² − 2 on [0.3, 0.8].
-    /// Tolerance 1e-15: a few roundings of O(1) numbers.
-    #[test]
-    fn hermite_is_exact_on_cubics() {
-        let y = |t: f64| Vector::<1>::new(t * t * t - 2.0 * t);
-        let f = |t: f64| Vector::<1>::new(3.0 * t * t - 2.0);
-        let s = HermiteStep {
-            t0: 0.3,
-            t1: 0.8,
-            y0: y(0.3),
-            y1: y(0.8),
-            f0: f(0.3),
-            f1: f(0.8),
-        };
-        for i in 0..=10 {
-            let t = 0.3 + 0.05 * f64::from(i);
-            assert!((s.eval(t)[0] - y(t)[0]).abs() < 1e-15, "t = {t}");
-        }
-    }
-
-    #[test]
-    fn rejects_bad_step_size() {
-        for h in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-            assert!(matches!(
-                FixedStep::<1>::new(h),
-                Err(GaitError::InvalidArgument { .. })
-            ));
-        }
-    }
-}
-
 /// The constructor, [`DenseOutput`](super::DenseOutput) and [`Integrator`](super::Integrator)
 /// of a fixed-step method `$name` (a struct with one field `core: FixedStep<N>`) stepping with
 /// `$tableau`: everything delegates to [`FixedStep`], so Euler and RK4 differ only in their
@@ -312,3 +277,38 @@ macro_rules! fixed_step_method {
     };
 }
 pub(crate) use fixed_step_method;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Hermite cubic reproduces cubics exactly: y = t³ − 2t, f = 3t² − 2 on [0.3, 0.8].
+    /// Tolerance 1e-15: a few roundings of O(1) numbers.
+    #[test]
+    fn hermite_is_exact_on_cubics() {
+        let y = |t: f64| Vector::<1>::new(t * t * t - 2.0 * t);
+        let f = |t: f64| Vector::<1>::new(3.0 * t * t - 2.0);
+        let s = HermiteStep {
+            t0: 0.3,
+            t1: 0.8,
+            y0: y(0.3),
+            y1: y(0.8),
+            f0: f(0.3),
+            f1: f(0.8),
+        };
+        for i in 0..=10 {
+            let t = 0.3 + 0.05 * f64::from(i);
+            assert!((s.eval(t)[0] - y(t)[0]).abs() < 1e-15, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_step_size() {
+        for h in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                FixedStep::<1>::new(h),
+                Err(GaitError::InvalidArgument { .. })
+            ));
+        }
+    }
+}
