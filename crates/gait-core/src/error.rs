@@ -28,6 +28,12 @@ pub enum GaitError {
         /// The phase or contact case.
         phase: String,
     },
+    /// A simulation was stopped by a limit (wall-clock budget, event chattering).
+    #[error("stopped: {reason}")]
+    Aborted {
+        /// Which limit, with the time.
+        reason: String,
+    },
     /// A file could not be parsed.
     #[error("{file}:{line}:{column}: {reason}")]
     Parse {

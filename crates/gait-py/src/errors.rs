@@ -121,7 +121,9 @@ pub(crate) fn to_py_err(py: Python<'_>, err: CoreError) -> PyErr {
                 (ty, _) => raise(ty, message),
             }
         }
-        e @ CoreError::SingularMassMatrix { .. } => SimulationError::new_err(e.to_string()),
+        e @ (CoreError::SingularMassMatrix { .. } | CoreError::Aborted { .. }) => {
+            SimulationError::new_err(e.to_string())
+        }
     }
 }
 

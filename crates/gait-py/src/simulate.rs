@@ -307,7 +307,7 @@ impl PySimResult {
 
 #[pymethods]
 impl PySimResult {
-    /// `completed`, `fell`, `diverged` or `time_limit`.
+    /// `completed`, `fell`, `diverged`, `time_limit` or `aborted`.
     #[getter]
     fn status(&self) -> &'static str {
         self.summary.status.name()

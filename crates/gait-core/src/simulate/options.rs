@@ -192,6 +192,13 @@ pub struct SimOptions {
     pub recording: Recording,
     /// Integrator steps allowed per phase. Default 1 000 000.
     pub max_steps: u64,
+    /// Most events (all kinds, diagnostics included) one step may record; more is event
+    /// chattering and ends the step with [`super::Status::Aborted`]. Default 1000.
+    pub max_events: usize,
+    /// Wall-clock budget of one simulation (s); `None` for none. Exceeding it ends the step
+    /// with [`super::Status::Aborted`] (checked every 64 right-hand-side evaluations, so the
+    /// result of a run that stays within budget does not depend on it). Default `None`.
+    pub wall_clock_budget: Option<f64>,
     /// Track the peak vertical floor reaction at every step end (one extra evaluation per
     /// step when the events do not need one). Default true.
     pub track_peak_grf: bool,
@@ -210,6 +217,8 @@ impl Default for SimOptions {
             fall: FallCriteria::default(),
             recording: Recording::default(),
             max_steps: 1_000_000,
+            max_events: 1000,
+            wall_clock_budget: None,
             track_peak_grf: true,
             strict_contacts: false,
         }
@@ -244,6 +253,12 @@ impl SimOptions {
         }
         if self.max_steps == 0 {
             return Err(GaitError::invalid_argument("max_steps", "must be ≥ 1"));
+        }
+        if self.max_events == 0 {
+            return Err(GaitError::invalid_argument("max_events", "must be ≥ 1"));
+        }
+        if let Some(budget) = self.wall_clock_budget {
+            positive("wall_clock_budget", budget)?;
         }
         Ok(())
     }

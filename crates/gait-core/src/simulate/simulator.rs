@@ -117,11 +117,21 @@ fn run<I: Integrator<NY>>(
     let mut peak_grf = f64::NEG_INFINITY;
     let mut rff_pending = false;
     let t_end = initial.t0 + options.t_max;
+    let deadline = options.wall_clock_budget.map(|budget| {
+        (
+            std::time::Instant::now() + std::time::Duration::from_secs_f64(budget),
+            budget,
+        )
+    });
+    let mut chattering = false;
 
     let status = 'outer: loop {
         let mut watch = watched(phase, options.fall, options.strict_contacts);
         let kinds: Vec<EventKind> = watch.iter().map(|e| e.g.kind).collect();
         let mut sys = PhaseSystem::new(model, schedule, phase, phase_start, s);
+        if let Some((deadline, budget)) = deadline {
+            sys.set_deadline(deadline, budget);
+        }
         if phase == Phase::FootFlat {
             y[7] = 0.0;
         }
@@ -139,6 +149,7 @@ fn run<I: Integrator<NY>>(
             _ => 0,
         };
         let mut diagnostics: Vec<(EventKind, f64)> = Vec::new();
+        let events_so_far = events.len();
         let finish = integrate_to(
             integ,
             &mut sys,
@@ -150,7 +161,13 @@ fn run<I: Integrator<NY>>(
             |progress: Progress<'_, I, NY>| match progress {
                 Progress::Event(hit) => {
                     if !hit.terminal {
-                        diagnostics.push((kinds[hit.index], hit.t));
+                        if events_so_far + diagnostics.len() < options.max_events {
+                            diagnostics.push((kinds[hit.index], hit.t));
+                        } else {
+                            // Event chattering: stop at the next evaluation.
+                            chattering = true;
+                            observer_sys.request_stop();
+                        }
                     }
                 }
                 Progress::Step {
@@ -200,6 +217,16 @@ fn run<I: Integrator<NY>>(
         }
         let finish = match finish {
             Ok(f) => f,
+            Err(_) if chattering => {
+                break 'outer Status::Aborted {
+                    reason: format!(
+                        "event chattering: more than {} events by t = {:.6} s",
+                        options.max_events,
+                        integ.t()
+                    ),
+                }
+            }
+            Err(GaitError::Aborted { reason }) => break 'outer Status::Aborted { reason },
             Err(e) => {
                 break 'outer Status::Diverged {
                     reason: e.to_string(),

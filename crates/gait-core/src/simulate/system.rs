@@ -9,7 +9,7 @@ use crate::math::Vector;
 use crate::onyshko_winter::chain::Trig;
 use crate::onyshko_winter::{FloorReactions, Moments, OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::MomentSchedule;
-use crate::Result;
+use crate::{GaitError, Result};
 
 /// State size: `y = [θ1…θ7, θ̇1…θ̇7]`.
 pub const NY: usize = 14;
@@ -60,6 +60,12 @@ pub struct PhaseSystem<'a> {
 struct Cache {
     accelerations: Cell<Option<(f64, State, Q)>>,
     trig: Cell<Option<(Q, Trig)>>,
+    /// Wall-clock deadline and the budget it came from (s).
+    deadline: Cell<Option<(std::time::Instant, f64)>>,
+    /// Right-hand-side evaluations, for checking the deadline every 64th.
+    evaluations: Cell<u64>,
+    /// Set by the observer (event chattering): the next evaluation stops the integration.
+    stop: Cell<bool>,
 }
 
 impl<'a> PhaseSystem<'a> {
@@ -79,6 +85,38 @@ impl<'a> PhaseSystem<'a> {
             s,
             cache: Rc::default(),
         }
+    }
+
+    /// Stop at the wall-clock `deadline` (checked every 64 evaluations); `budget` (s) is
+    /// for the message.
+    pub fn set_deadline(&self, deadline: std::time::Instant, budget: f64) {
+        self.cache.deadline.set(Some((deadline, budget)));
+    }
+
+    /// Make the next right-hand-side evaluation fail with [`GaitError::Aborted`]
+    /// (`reason` is reported by the simulator).
+    pub fn request_stop(&self) {
+        self.cache.stop.set(true);
+    }
+
+    fn check_limits(&self, t: f64) -> Result<()> {
+        if self.cache.stop.get() {
+            return Err(GaitError::Aborted {
+                reason: format!("stop requested at t = {t} s"),
+            });
+        }
+        let n = self.cache.evaluations.get().wrapping_add(1);
+        self.cache.evaluations.set(n);
+        if n.is_multiple_of(64) {
+            if let Some((deadline, budget)) = self.cache.deadline.get() {
+                if std::time::Instant::now() > deadline {
+                    return Err(GaitError::Aborted {
+                        reason: format!("wall-clock budget of {budget} s exceeded at t = {t} s"),
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The cosines and sines of θ at `y` (cached).
@@ -150,6 +188,7 @@ impl<'a> PhaseSystem<'a> {
 impl OdeSystem<NY> for PhaseSystem<'_> {
     #[inline]
     fn rhs(&mut self, t: f64, y: &State, dydt: &mut State) -> Result<()> {
+        self.check_limits(t)?;
         let (_, qd, qdd) = self.kinematics(t, y)?;
         dydt.fixed_rows_mut::<7>(0).copy_from(&qd);
         dydt.fixed_rows_mut::<7>(7).copy_from(&qdd);

@@ -323,3 +323,41 @@ fn folded_leg_is_a_fall_when_asked() {
         .fold(f64::INFINITY, f64::min);
     assert!(min_sin.abs() < 1e-9, "fall located at sin θ = {min_sin}");
 }
+
+/// Event chattering and the wall-clock budget end a step with `Aborted`, never a hang: a
+/// limit of 2 events is exceeded by the synthetic step's contact diagnostics; a 1 µs budget
+/// by any step (checked every 64 evaluations).
+#[test]
+fn chattering_and_wall_clock_budget_abort_the_step() {
+    let (model, schedule, init) = synthetic_step();
+    let options = SimOptions {
+        max_events: 2,
+        recording: Recording::None,
+        ..SimOptions::default()
+    };
+    let result = simulate(&model, &schedule, &init, &options).unwrap();
+    match &result.summary.status {
+        Status::Aborted { reason } => assert!(reason.contains("event chattering"), "{reason}"),
+        other => panic!("{other:?}"),
+    }
+    // Diagnostics stop at the limit; the (at most four) phase transitions are always kept.
+    assert!(result.summary.events.len() <= 2 + 4, "{:?}", result.summary.events);
+    let options = SimOptions {
+        wall_clock_budget: Some(1e-6),
+        recording: Recording::None,
+        ..SimOptions::default()
+    };
+    let result = simulate(&model, &schedule, &init, &options).unwrap();
+    match &result.summary.status {
+        Status::Aborted { reason } => assert!(reason.contains("wall-clock budget"), "{reason}"),
+        other => panic!("{other:?}"),
+    }
+    let bad = SimOptions {
+        wall_clock_budget: Some(0.0),
+        ..SimOptions::default()
+    };
+    assert!(simulate(&model, &schedule, &init, &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("wall_clock_budget"));
+}

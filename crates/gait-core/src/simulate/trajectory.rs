@@ -28,22 +28,31 @@ pub enum Status {
     },
     /// `t_max` reached without LHS.
     TimeLimit,
+    /// Stopped by a limit of [`super::SimOptions`]: the wall-clock budget, or event
+    /// chattering (more than `max_events` events).
+    Aborted {
+        /// Which limit, with the time.
+        reason: String,
+    },
 }
 
 impl Status {
-    /// `completed`, `fell`, `diverged` or `time_limit`.
+    /// `completed`, `fell`, `diverged`, `time_limit` or `aborted`.
     pub fn name(&self) -> &'static str {
         match self {
             Status::Completed => "completed",
             Status::Fell { .. } => "fell",
             Status::Diverged { .. } => "diverged",
             Status::TimeLimit => "time_limit",
+            Status::Aborted { .. } => "aborted",
         }
     }
     /// The reason, if any.
     pub fn reason(&self) -> &str {
         match self {
-            Status::Fell { reason } | Status::Diverged { reason } => reason,
+            Status::Fell { reason } | Status::Diverged { reason } | Status::Aborted { reason } => {
+                reason
+            }
             _ => "",
         }
     }

@@ -84,7 +84,7 @@ class _ConsistencyReport(TypedDict):
     residual: tuple[float, float]
 
 class _SweepTable(TypedDict):
-    status: _ObjectArray  # completed / fell / diverged / time_limit / error
+    status: _ObjectArray  # completed / fell / diverged / time_limit / aborted / error / interrupted
     reason: _ObjectArray
     t_LTO: _FloatArray  # NaN if absent
     t_RFF: _FloatArray
@@ -225,7 +225,7 @@ class Result:
     """The outcome of ``OnyshkoWinter.simulate``; arrays are read-only, one row per sample."""
 
     @property
-    def status(self) -> Literal["completed", "fell", "diverged", "time_limit"]: ...
+    def status(self) -> Literal["completed", "fell", "diverged", "time_limit", "aborted"]: ...
     @property
     def reason(self) -> str: ...
     @property
