@@ -7,6 +7,7 @@
 
 pub mod chain;
 pub mod double_support;
+pub mod exact_double_support;
 pub mod fast;
 #[doc(hidden)]
 pub mod fixtures;
