@@ -83,6 +83,35 @@ impl PyOnyshkoWinter {
         })
     }
 
+    /// Exact (holonomic) double support: θ̈ (shape (7,)) with the hip spring-damper replaced
+    /// by the constraint "hips together", and the constraint force on the right hip (N,
+    /// shape (2,)). The state must be consistent (see `make_consistent`).
+    #[pyo3(signature = (theta, omega, moments, *, S))]
+    #[allow(non_snake_case)]
+    fn accelerations_exact_double_support<'py>(
+        &self,
+        py: Python<'py>,
+        theta: &Bound<'py, PyAny>,
+        omega: &Bound<'py, PyAny>,
+        moments: &Bound<'py, PyAny>,
+        S: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        guard(|| {
+            let q = convert::q(theta, "theta")?;
+            let qd = convert::q(omega, "omega")?;
+            let m = convert::moments(moments)?;
+            let s = convert::s(py, ow::Phase::DoubleSupport, Some(S))?;
+            let (qdd, force) = self
+                .inner
+                .accelerations_exact_double_support(&q, &qd, &m, s)
+                .into_py_result(py)?;
+            Ok((
+                convert::array1(py, qdd.as_slice()),
+                convert::array1(py, force.as_slice()),
+            ))
+        })
+    }
+
     /// The mass matrix `[a_ij]`, shape (7, 7).
     fn mass_matrix<'py>(
         &self,

@@ -257,3 +257,19 @@ def test_floor_reactions_single_support(model, theta, phase):
     assert r["left"] is None
     assert r["right"].shape == (2,)
     assert np.all(np.isfinite(r["right"]))
+
+
+def test_exact_double_support_keeps_the_hips_together():
+    """Exact double support from Python: the constraint force balances the hip, and a short
+    explicit step keeps the hip gap second-order small."""
+    model = gaitdyn.OnyshkoWinter()
+    theta = np.array([1.05, 1.75, 1.85, 1.57, 1.30, 1.10, 2.30])
+    th, om, S, _ = model.make_consistent(theta, np.array([-0.5, -1.0, -0.3, 0, -0.5, -0.2, -0.8]))
+    qdd, force = model.accelerations_exact_double_support(th, om, np.zeros(6), S=S)
+    assert qdd.shape == (7,) and force.shape == (2,) and np.all(np.isfinite(qdd))
+    h = 1e-4
+    th2 = th + h * om + 0.5 * h * h * qdd
+    pts = model.points(1, th2, S=S)
+    assert np.linalg.norm(pts["right_hip"] - pts["left_hip"]) < 1e-9
+    with pytest.raises(ValueError, match="S"):
+        model.accelerations_exact_double_support(th, om, np.zeros(6), S=float("nan"))

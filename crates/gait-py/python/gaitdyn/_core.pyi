@@ -133,6 +133,10 @@ class OnyshkoWinter:
         S: float | None = None,
     ) -> _FloatArray:
         """θ̈, shape (7,). ``S`` is required in _Phase 1; _Phase 3 ignores θ1, θ̈1 = 0."""
+    def accelerations_exact_double_support(
+        self, theta: _ArrayLike, omega: _ArrayLike, moments: _ArrayLike, *, S: float
+    ) -> tuple[_FloatArray, _FloatArray]:
+        """Exact double support: θ̈ (7,) and the hip constraint force (2,), N."""
     def mass_matrix(self, phase: _Phase, theta: _ArrayLike) -> _FloatArray:
         """The mass matrix [a_ij], shape (7, 7)."""
     def energy(
