@@ -13,6 +13,9 @@ use crate::errors::{guard, IntoPyResult};
 use crate::schedule::PyMomentSchedule;
 use crate::simulate::{self as sim, IntegratorArgs, PySimResult};
 
+/// Two 1-D arrays (θ̈ and a force).
+type ArrayPair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
 /// The 7-segment planar gait model of Onyshko & Winter (1980).
 ///
 /// `params` maps Table A1 symbols (`B, C, A, m_f, I_f, alpha, beta, gamma, D, E, m_s, I_s,
@@ -95,7 +98,7 @@ impl PyOnyshkoWinter {
         omega: &Bound<'py, PyAny>,
         moments: &Bound<'py, PyAny>,
         S: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    ) -> PyResult<ArrayPair<'py>> {
         guard(|| {
             let q = convert::q(theta, "theta")?;
             let qd = convert::q(omega, "omega")?;
