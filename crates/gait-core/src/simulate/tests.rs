@@ -341,7 +341,11 @@ fn chattering_and_wall_clock_budget_abort_the_step() {
         other => panic!("{other:?}"),
     }
     // Diagnostics stop at the limit; the (at most four) phase transitions are always kept.
-    assert!(result.summary.events.len() <= 2 + 4, "{:?}", result.summary.events);
+    assert!(
+        result.summary.events.len() <= 2 + 4,
+        "{:?}",
+        result.summary.events
+    );
     let options = SimOptions {
         wall_clock_budget: Some(1e-6),
         recording: Recording::None,
