@@ -91,6 +91,7 @@ fn kind_of(e: &GaitError) -> &'static str {
         GaitError::SingularMassMatrix { .. } => "SingularMassMatrix",
         GaitError::Parse { .. } => "Parse",
         GaitError::Io { .. } => "Io",
+        GaitError::Aborted { .. } => "Aborted",
     }
 }
 
@@ -143,7 +144,7 @@ fn check(entry: &Entry, via: &str, err: &GaitError, file_label: Option<&str>) ->
                 }
             }
         }
-        GaitError::SingularMassMatrix { .. } => {}
+        GaitError::SingularMassMatrix { .. } | GaitError::Aborted { .. } => {}
     }
     for fragment in entry.fragments() {
         if !msg.contains(fragment) {
