@@ -28,10 +28,8 @@
 
 pub mod cma;
 pub mod driven;
-pub mod nelder_mead;
 pub mod phased;
 pub mod svg;
-pub mod tune;
 pub mod winter;
 
 #[cfg(test)]
@@ -44,7 +42,17 @@ use serde::{Deserialize, Serialize};
 use crate::error::{GaitError, Result};
 use crate::onyshko_winter::{OnyshkoWinter, Params, Phase};
 use crate::schedule::MomentSchedule;
-use crate::simulate::{simulate, InitialState, IntegratorChoice, Recording, SimOptions, SimResult};
+use crate::simulate::{
+    simulate, EventKind, InitialState, IntegratorChoice, Recording, SimOptions, SimResult,
+};
+
+/// The four step events in their expected order.
+pub const STEP_EVENTS: [EventKind; 4] = [
+    EventKind::LeftToeOff,
+    EventKind::RightFootFlat,
+    EventKind::RightHeelOff,
+    EventKind::LeftHeelStrike,
+];
 
 /// The tuned phase-indexed moment histories (`phase,t_s,M_ra…M_la`, time since the phase
 /// began; see [`phased`]), embedded.

@@ -51,7 +51,7 @@
 use serde::Serialize;
 
 use super::cma::{minimize, CmaOptions};
-use super::tune::STEP_EVENTS;
+use super::STEP_EVENTS;
 use crate::error::{GaitError, Result};
 use crate::onyshko_winter::{OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::{Interpolation, MomentSchedule, MomentTable, TimeBase};

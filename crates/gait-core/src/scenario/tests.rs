@@ -32,7 +32,7 @@ fn default_completes_a_step_with_all_events_in_order() {
     let sc = Scenario::normal_walking().unwrap();
     let s = run(&sc);
     assert_eq!(s.status, Status::Completed, "{}", s.event_table());
-    let times: Vec<f64> = tune::STEP_EVENTS
+    let times: Vec<f64> = STEP_EVENTS
         .iter()
         .map(|k| s.event_time(*k).unwrap_or(f64::NAN))
         .collect();
