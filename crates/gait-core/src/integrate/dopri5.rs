@@ -26,7 +26,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::integrator::{all_finite, check_in_step, check_initial, check_t_max, not_ready};
+use super::integrator::{all_finite, check_in_step, check_t_max, initial_derivative, not_ready};
 use super::tableau::{weighted_sum, ExplicitTableau};
 use super::{DenseOutput, Integrator, OdeSystem, Stats, StepOutcome};
 use crate::math::Vector;
@@ -433,18 +433,9 @@ impl<const N: usize> Integrator<N> for Dopri5<N> {
         t0: f64,
         y0: &Vector<N>,
     ) -> Result<()> {
-        check_initial(t0, y0)?;
         self.ready = false;
         self.dense = None;
-        let mut f0 = Vector::zeros();
-        sys.rhs(t0, y0, &mut f0)?;
-        self.stats.n_rhs += 1;
-        if !all_finite(&f0) {
-            return Err(GaitError::invalid_argument(
-                "y0",
-                format!("f(t0, y0) is not finite at t0 = {t0}"),
-            ));
-        }
+        let f0 = initial_derivative(sys, t0, y0, &mut self.stats)?;
         self.t = t0;
         self.y = *y0;
         self.f = f0;

@@ -12,7 +12,7 @@
 //! more than enough for Euler. `f1 = f(t1, y1)` is also the first stage of the next step, so
 //! the interpolant costs no extra evaluation.
 
-use super::integrator::{all_finite, check_in_step, check_initial, check_t_max, not_ready};
+use super::integrator::{all_finite, check_in_step, check_t_max, initial_derivative, not_ready};
 use super::tableau::{weighted_sum, ExplicitTableau};
 use super::{OdeSystem, Stats, StepOutcome};
 use crate::math::Vector;
@@ -98,18 +98,9 @@ impl<const N: usize> FixedStep<N> {
         t0: f64,
         y0: &Vector<N>,
     ) -> Result<()> {
-        check_initial(t0, y0)?;
         self.ready = false;
         self.last = None;
-        let mut f0 = Vector::zeros();
-        sys.rhs(t0, y0, &mut f0)?;
-        self.stats.n_rhs += 1;
-        if !all_finite(&f0) {
-            return Err(GaitError::invalid_argument(
-                "y0",
-                format!("f(t0, y0) is not finite at t0 = {t0}"),
-            ));
-        }
+        let f0 = initial_derivative(sys, t0, y0, &mut self.stats)?;
         self.t_grid0 = t0;
         self.n = 0;
         self.t = t0;

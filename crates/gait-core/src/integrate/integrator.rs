@@ -164,3 +164,24 @@ pub(crate) fn check_initial<const N: usize>(t0: f64, y0: &Vector<N>) -> Result<(
     }
     Ok(())
 }
+
+/// Validates an initial point and evaluates f(t0, y0), counting the evaluation: the shared
+/// start of every integrator's `init`.
+pub(crate) fn initial_derivative<S: super::OdeSystem<N> + ?Sized, const N: usize>(
+    sys: &mut S,
+    t0: f64,
+    y0: &Vector<N>,
+    stats: &mut Stats,
+) -> Result<Vector<N>> {
+    check_initial(t0, y0)?;
+    let mut f0 = Vector::zeros();
+    sys.rhs(t0, y0, &mut f0)?;
+    stats.n_rhs += 1;
+    if !all_finite(&f0) {
+        return Err(crate::GaitError::invalid_argument(
+            "y0",
+            format!("f(t0, y0) is not finite at t0 = {t0}"),
+        ));
+    }
+    Ok(f0)
+}
