@@ -73,15 +73,7 @@ impl PyOnyshkoWinter {
         S: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
-            let phase = convert::phase(phase)?;
-            let q = convert::q(theta, "theta")?;
-            let qd = convert::q(omega, "omega")?;
-            let m = convert::moments(moments)?;
-            let s = convert::s(py, phase, S)?;
-            let qdd = self
-                .inner
-                .accelerations(phase, &q, &qd, &m, s)
-                .into_py_result(py)?;
+            let (_, _, _, qdd, _) = self.solve(py, phase, theta, omega, moments, S)?;
             Ok(convert::array1(py, qdd.as_slice()))
         })
     }
@@ -202,15 +194,7 @@ impl PyOnyshkoWinter {
         S: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
-            let phase = convert::phase(phase)?;
-            let q = convert::q(theta, "theta")?;
-            let qd = convert::q(omega, "omega")?;
-            let m = convert::moments(moments)?;
-            let s = convert::s(py, phase, S)?;
-            let qdd = self
-                .inner
-                .accelerations(phase, &q, &qd, &m, s)
-                .into_py_result(py)?;
+            let (phase, q, qd, qdd, s) = self.solve(py, phase, theta, omega, moments, S)?;
             let reactions = self.inner.floor_reactions(phase, &q, &qd, &qdd, s);
             let dict = PyDict::new(py);
             dict.set_item("right", convert::vec2(py, &reactions.right))?;
@@ -312,7 +296,34 @@ impl PyOnyshkoWinter {
     }
 }
 
+/// Phase, θ, θ̇, θ̈ and S of one evaluation.
+type Solved = (ow::Phase, ow::Q, ow::Q, ow::Q, f64);
+
 impl PyOnyshkoWinter {
+    /// Convert the arguments and solve for θ̈: shared by `accelerations` and
+    /// `floor_reactions`.
+    #[allow(non_snake_case)]
+    fn solve(
+        &self,
+        py: Python<'_>,
+        phase: &Bound<'_, PyAny>,
+        theta: &Bound<'_, PyAny>,
+        omega: &Bound<'_, PyAny>,
+        moments: &Bound<'_, PyAny>,
+        S: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Solved> {
+        let phase = convert::phase(phase)?;
+        let q = convert::q(theta, "theta")?;
+        let qd = convert::q(omega, "omega")?;
+        let m = convert::moments(moments)?;
+        let s = convert::s(py, phase, S)?;
+        let qdd = self
+            .inner
+            .accelerations(phase, &q, &qd, &m, s)
+            .into_py_result(py)?;
+        Ok((phase, q, qd, qdd, s))
+    }
+
     /// Shared by `energy` and `energy_terms`.
     #[allow(non_snake_case)]
     fn energy_of(

@@ -323,30 +323,14 @@ impl RawModel {
                 f[8] = rhs[8] + kt * c_y;
             }
         }
-        match case.heel() {
-            HeelContact::Free => {
-                k[(9, 9)] = 1.0;
-                k[(10, 10)] = 1.0;
-            }
-            HeelContact::Fixed => {
-                for r in 0..2 {
-                    for j in 0..8 {
-                        k[(9 + r, j)] = x4[(r, j)];
-                    }
-                    f[9 + r] = -x3_bias[r];
-                }
-                k[(9, 8)] = 1.0;
-            }
-            HeelContact::Sliding => {
-                let kh = friction.heel.ratio(heel_velocity.x);
-                k[(9, 9)] = 1.0;
-                k[(9, 10)] = -kh;
-                for j in 0..8 {
-                    k[(10, j)] = x4[(1, j)];
-                }
-                f[10] = -x3_bias[1];
-            }
-        }
+        heel_rows(
+            &mut k,
+            &mut f,
+            case.heel(),
+            &x4,
+            x3_bias,
+            friction.heel.ratio(heel_velocity.x),
+        );
 
         let singular = || GaitError::SingularMassMatrix {
             t: 0.0,
@@ -389,6 +373,44 @@ impl RawModel {
         dy.fixed_rows_mut::<8>(9).copy_from(&sol.theta_ddot);
         dy[17] = sol.x_t_ddot;
         Ok(dy)
+    }
+}
+
+/// Rows 9–10 of the 11 × 11 elimination for the heel contact (shared by the accelerations
+/// and the impact map, which differ only in the right-hand side): free — the heel force is
+/// zero; fixed — `X4 θ̈ + ẍ_t ê_x = −bias` (both components); sliding — `F_x = k_h F_y` and the
+/// vertical row of the fixed case. `bias` is `X3 θ̇²` for accelerations, the pre-impact heel
+/// velocity for the impact; `k_h` the friction ratio at the heel's sliding velocity.
+pub(crate) fn heel_rows(
+    k: &mut Matrix<11, 11>,
+    f: &mut Vector<11>,
+    heel: HeelContact,
+    x4: &Matrix<2, 8>,
+    bias: Vec2,
+    k_h: Real,
+) {
+    match heel {
+        HeelContact::Free => {
+            k[(9, 9)] = 1.0;
+            k[(10, 10)] = 1.0;
+        }
+        HeelContact::Fixed => {
+            for r in 0..2 {
+                for j in 0..8 {
+                    k[(9 + r, j)] = x4[(r, j)];
+                }
+                f[9 + r] = -bias[r];
+            }
+            k[(9, 8)] = 1.0;
+        }
+        HeelContact::Sliding => {
+            k[(9, 9)] = 1.0;
+            k[(9, 10)] = -k_h;
+            for j in 0..8 {
+                k[(10, j)] = x4[(1, j)];
+            }
+            f[10] = -bias.y;
+        }
     }
 }
 

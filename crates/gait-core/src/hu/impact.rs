@@ -37,6 +37,7 @@
 //! The vertical impulses should come out ≥ 0 (the floor pushes); check
 //! [`ImpactSolution::heel_impulse`].
 
+use super::cases::heel_rows;
 use crate::hu::cases::{ContactFriction, HeelContact, HuState, ToeContact};
 use crate::hu::raw::{Angles, RawModel};
 use crate::math::{Matrix, Real, Vec2, Vector};
@@ -120,30 +121,14 @@ impl RawModel {
                 k[(8, 10)] = kt;
             }
         }
-        match heel {
-            HeelContact::Free => {
-                k[(9, 9)] = 1.0;
-                k[(10, 10)] = 1.0;
-            }
-            HeelContact::Fixed => {
-                for r in 0..2 {
-                    for j in 0..8 {
-                        k[(9 + r, j)] = x4[(r, j)];
-                    }
-                    f[9 + r] = -v_heel[r];
-                }
-                k[(9, 8)] = 1.0;
-            }
-            HeelContact::Sliding => {
-                let kh = friction.heel.ratio(v_heel.x);
-                k[(9, 9)] = 1.0;
-                k[(9, 10)] = -kh;
-                for j in 0..8 {
-                    k[(10, j)] = x4[(1, j)];
-                }
-                f[10] = -v_heel.y;
-            }
-        }
+        heel_rows(
+            &mut k,
+            &mut f,
+            heel,
+            &x4,
+            v_heel,
+            friction.heel.ratio(v_heel.x),
+        );
         let singular = || GaitError::SingularMassMatrix {
             t: 0.0,
             phase: "impact".to_string(),
