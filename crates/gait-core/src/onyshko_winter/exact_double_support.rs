@@ -40,18 +40,10 @@ impl OnyshkoWinter {
         let layout = self.layout(phase);
         let gap = layout.hip_gap.as_ref().ok_or_else(singular)?;
         let trig = Trig::new(q);
-        let a = self.mass_matrix(phase, q);
-        // Right side without the spring and damper: the generic right side minus their
-        // generalised forces, recomputed here from the gap map.
-        let mut b0 = self.rhs(phase, q, qd, moments, s);
-        let delta = gap.position(&trig, s);
-        let delta_rate = gap.velocity(&trig, qd);
-        let spring = -self.params().hip_stiffness * delta - self.params().hip_damping * delta_rate;
+        let (a, b0) = self.equations_of_motion(phase, &trig, qd, moments, s, false);
         let mut jac = SMatrix::<f64, 2, N_SEG>::zeros();
         for j in 0..N_SEG {
-            let partial = gap.partial(&trig, j);
-            b0[j] -= spring.dot(&partial);
-            jac.set_column(j, &partial);
+            jac.set_column(j, &gap.partial(&trig, j));
         }
         let chol = Cholesky::new(a).ok_or_else(singular)?;
         let a_inv_b0 = chol.solve(&b0);

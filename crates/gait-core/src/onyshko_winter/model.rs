@@ -255,19 +255,21 @@ impl OnyshkoWinter {
     /// Phase 1, the hip spring `S_k d_i [S sin θ_i + Σ_j d_j sin(θ_i − θ_j)]` and damper
     /// moments `D_i` of (A10), all derived from the generic chain. N·m.
     pub fn rhs(&self, phase: Phase, q: &Q, qd: &Q, moments: &Moments, s: f64) -> Q {
-        self.equations_of_motion(phase, &Trig::new(q), qd, moments, s)
+        self.equations_of_motion(phase, &Trig::new(q), qd, moments, s, true)
             .1
     }
 
     /// `([a_ij], b)` in one pass: each `cos(θ_i − θ_j)`, `sin(θ_i − θ_j)` is formed once (by
-    /// the angle-difference identities) and used for both.
-    fn equations_of_motion(
+    /// the angle-difference identities) and used for both. `with_hip_spring = false` leaves
+    /// out the Phase 1 spring and damper (exact double support replaces them).
+    pub(crate) fn equations_of_motion(
         &self,
         phase: Phase,
         trig: &Trig,
         qd: &Q,
         moments: &Moments,
         s: f64,
+        with_hip_spring: bool,
     ) -> (Matrix7, Q) {
         let layout = &self.layouts[phase.index()];
         let k = &layout.coefficients;
@@ -292,7 +294,7 @@ impl OnyshkoWinter {
                 b[j] += v * qd2[i];
             }
         }
-        if let Some(gap) = &layout.hip_gap {
+        if let Some(gap) = layout.hip_gap.as_ref().filter(|_| with_hip_spring) {
             // ∂Δ/∂θ_j = i w_j e^{iθ_j}: rotate each w_j once.
             let mut delta = gap.origin + s * gap.per_s;
             let mut delta_rate = Vec2::zeros();
@@ -376,7 +378,7 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Result<Q> {
-        let (a, b) = self.equations_of_motion(phase, &Trig::new(q), qd, moments, s);
+        let (a, b) = self.equations_of_motion(phase, &Trig::new(q), qd, moments, s, true);
         solve_phase(phase, &a, &b)
     }
 
