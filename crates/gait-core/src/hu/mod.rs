@@ -10,6 +10,8 @@
 //! * [`simulate`]: forward simulation with contact-case switching (events, impact, friction).
 //! * [`torque_table`]: τ(t) from samples, cubic Hermite.
 //! * [`validation`]: the paper's inverse → forward check (divergence vs gravity).
+//! * [`seven_segment`]: the nine-segment model with the seven-segment (Onyshko–Winter)
+//!   geometry, toe joint locked: cross-check (a).
 //! * [`leg_inverse`]: Winter's bottom-up inverse dynamics of one measured leg (foot, shank,
 //!   thigh from the ground reaction), and [`winter_trial`]: Winter's Appendix A data for it.
 
@@ -20,6 +22,7 @@ pub mod impact;
 pub mod inverse;
 pub mod leg_inverse;
 pub mod raw;
+pub mod seven_segment;
 pub mod simulate;
 #[cfg(test)]
 mod test_support;
