@@ -215,3 +215,114 @@ pub(crate) fn vec2<'py>(py: Python<'py>, v: &Vec2) -> Bound<'py, PyArray1<f64>> 
 pub(crate) fn matrix7<'py>(py: Python<'py>, m: &Matrix7) -> Bound<'py, PyArray2<f64>> {
     Array2::from_shape_fn((7, 7), |(i, j)| m[(i, j)]).into_pyarray(py)
 }
+
+/// A keyword argument that must be a real number (not a bool), as `f64`; a wrong type is a
+/// `TypeError` whose message starts with the argument's name (`"rtol: expected a real
+/// number, got str"`; pyo3's own message omits it).
+pub(crate) fn real_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    if obj.is_instance_of::<PyBool>() {
+        return Err(type_error(name, "expected a real number, got bool"));
+    }
+    obj.extract::<f64>().map_err(|_| {
+        type_error(
+            name,
+            format!("expected a real number, got {}", type_name(obj)),
+        )
+    })
+}
+
+/// As [`real_arg`], `None` allowed.
+pub(crate) fn opt_real_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<f64>> {
+    if obj.is_none() {
+        Ok(None)
+    } else {
+        real_arg(obj, name).map(Some).map_err(|_| {
+            type_error(
+                name,
+                format!("expected a real number or None, got {}", type_name(obj)),
+            )
+        })
+    }
+}
+
+/// A keyword argument that must be a `str`.
+pub(crate) fn str_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<String> {
+    obj.cast::<PyString>()
+        .map_err(|_| type_error(name, format!("expected a str, got {}", type_name(obj))))?
+        .to_cow()
+        .map(std::borrow::Cow::into_owned)
+}
+
+/// A keyword argument that must be a non-negative int (not a bool).
+pub(crate) fn count_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<usize> {
+    if obj.is_instance_of::<PyBool>() {
+        return Err(type_error(name, "expected an int ≥ 0, got bool"));
+    }
+    if let Some(n) = obj.extract::<i64>().ok().filter(|n| *n < 0) {
+        return Err(value_error(obj.py(), name, format!("must be ≥ 0, got {n}")));
+    }
+    obj.extract::<usize>()
+        .map_err(|_| type_error(name, format!("expected an int ≥ 0, got {}", type_name(obj))))
+}
+
+/// As [`count_arg`], `None` allowed.
+pub(crate) fn opt_count_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Option<usize>> {
+    if obj.is_none() {
+        Ok(None)
+    } else {
+        count_arg(obj, name).map(Some)
+    }
+}
+
+/// `TypeError("name: reason")`.
+pub(crate) fn type_error(name: &str, reason: impl std::fmt::Display) -> PyErr {
+    pyo3::exceptions::PyTypeError::new_err(format!("{name}: {reason}"))
+}
+
+/// A list of str, or a clear `TypeError` naming `name` (a bare str is refused, with a hint,
+/// rather than pyo3's "Can't extract `str` to `Vec`").
+pub(crate) fn str_list_arg(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<String>> {
+    if obj.is_instance_of::<PyString>() {
+        return Err(type_error(
+            name,
+            format!(
+                "expected a list of str, got str (wrap a single one in a list: [{}])",
+                obj.repr()
+                    .map_or_else(|_| "...".to_owned(), |r| r.to_string())
+            ),
+        ));
+    }
+    let items: Vec<Bound<'_, PyAny>> = obj.extract().map_err(|_| {
+        type_error(
+            name,
+            format!("expected a list of str, got {}", type_name(obj)),
+        )
+    })?;
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, item)| str_arg(item, &format!("{name}[{i}]")))
+        .collect()
+}
+
+/// `from_py_with` converters that name their argument in the error: `arg::rtol(obj)` is
+/// `real_arg(obj, "rtol")`.
+pub(crate) mod arg {
+    use pyo3::prelude::*;
+
+    macro_rules! named {
+        ($conv:ident -> $ty:ty: $($name:ident),* $(,)?) => {
+            $(
+                pub(crate) fn $name(obj: &Bound<'_, PyAny>) -> PyResult<$ty> {
+                    super::$conv(obj, stringify!($name))
+                }
+            )*
+        };
+    }
+
+    named!(real_arg -> f64: rtol, atol, h, t_max, t, phase_start, gravity);
+    named!(opt_real_arg -> Option<f64>: record_dt, step_time, wall_clock_budget);
+    named!(str_arg -> String: integrator, impact, interpolation);
+    named!(count_arg -> usize: max_events);
+    named!(opt_count_arg -> Option<usize>: threads);
+}

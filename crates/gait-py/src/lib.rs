@@ -10,11 +10,13 @@
 //! | `simulate.rs` | `OnyshkoWinter.simulate`, `.make_consistent`, `Result` |
 //! | `sweep.rs` | `sweep`: many steps in parallel, GIL released |
 //! | `scenario_py.rs` | `Scenario`, `simulate(scenario, **options)` |
+//! | `hu_py.rs` | `HuLinAbelAllaire`, `HuResult`, `leg_inverse_dynamics` (the nine-segment model) |
 //!
 //! No physics here: each binding converts, calls gait-core and converts back.
 
 mod convert;
 mod errors;
+mod hu_py;
 mod model;
 mod scenario_py;
 mod schedule;
@@ -44,6 +46,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario_py::simulate_py, m)?)?;
     m.add_function(wrap_pyfunction!(scenario_py::_time_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::_synthetic_step, m)?)?;
+    m.add_class::<hu_py::PyHu>()?;
+    m.add_class::<hu_py::PyHuResult>()?;
+    m.add_function(wrap_pyfunction!(hu_py::leg_inverse_dynamics, m)?)?;
     m.add("GaitError", py.get_type::<errors::GaitError>())?;
     m.add("GaitValueError", errors::gait_value_error(py)?)?;
     m.add("GaitOSError", errors::gait_os_error(py)?)?;

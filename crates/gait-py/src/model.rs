@@ -8,7 +8,7 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::convert;
+use crate::convert::{self, arg};
 use crate::errors::{guard, IntoPyResult};
 use crate::schedule::PyMomentSchedule;
 use crate::simulate::{self as sim, IntegratorArgs, PySimResult};
@@ -209,9 +209,14 @@ impl PyOnyshkoWinter {
     /// Simulate one step from `(theta, omega)` in `phase` (S required in Phase 1) under
     /// `schedule`, until LHS, a fall, divergence or `t_max` (s). The GIL is released while
     /// it runs. `record_dt` (s) is the sampling grid; `None` records every integrator step.
+    ///
+    /// `max_events` (default 1000) bounds the events of one step (more is event chattering)
+    /// and `wall_clock_budget` (s, default None) its run time; either ends the step with
+    /// status `aborted` and the reason, not an exception.
     #[pyo3(signature = (
-        schedule, theta, omega, *, S = None, phase = None, integrator = "dopri5", rtol = 1e-8,
-        atol = 1e-10, h = 1e-4, t_max = 1.5, record_dt = Some(1e-3), impact = "momentum"
+        schedule, theta, omega, *, S = None, phase = None, integrator = "dopri5".to_owned(),
+        rtol = 1e-8, atol = 1e-10, h = 1e-4, t_max = 1.5, record_dt = Some(1e-3),
+        impact = "momentum".to_owned(), max_events = 1000, wall_clock_budget = None
     ))]
     #[allow(clippy::too_many_arguments, non_snake_case)]
     fn simulate<'py>(
@@ -222,21 +227,27 @@ impl PyOnyshkoWinter {
         omega: &Bound<'py, PyAny>,
         S: Option<&Bound<'py, PyAny>>,
         phase: Option<&Bound<'py, PyAny>>,
-        integrator: &str,
-        rtol: f64,
-        atol: f64,
-        h: f64,
-        t_max: f64,
-        record_dt: Option<f64>,
-        impact: &str,
+        #[pyo3(from_py_with = arg::integrator)] integrator: String,
+        #[pyo3(from_py_with = arg::rtol)] rtol: f64,
+        #[pyo3(from_py_with = arg::atol)] atol: f64,
+        #[pyo3(from_py_with = arg::h)] h: f64,
+        #[pyo3(from_py_with = arg::t_max)] t_max: f64,
+        #[pyo3(from_py_with = arg::record_dt)] record_dt: Option<f64>,
+        #[pyo3(from_py_with = arg::impact)] impact: String,
+        #[pyo3(from_py_with = arg::max_events)] max_events: usize,
+        #[pyo3(from_py_with = arg::wall_clock_budget)] wall_clock_budget: Option<f64>,
     ) -> PyResult<PySimResult> {
         guard(|| {
             let one = 1_i64.into_pyobject(py)?.into_any();
             let args = IntegratorArgs {
-                name: integrator,
+                name: &integrator,
                 rtol,
                 atol,
                 h,
+            };
+            let limits = sim::Limits {
+                max_events,
+                wall_clock_budget,
             };
             sim::run(
                 py,
@@ -249,7 +260,8 @@ impl PyOnyshkoWinter {
                 &args,
                 t_max,
                 record_dt,
-                impact,
+                &impact,
+                limits,
             )
         })
     }

@@ -12,7 +12,7 @@
 //! | `.simulate(**opts)`, `gaitdyn.simulate(scenario, **opts)` | [`simulate`](gait_core::simulate::simulate) with the scenario's model |
 //!
 //! Options given as keywords (`integrator, rtol, atol, h, h_max, t_max, record_dt, impact,
-//! strict_contacts`) replace the scenario's; the others keep the scenario's values (so
+//! strict_contacts, max_events, wall_clock_budget`) replace the scenario's; the others keep the scenario's values (so
 //! `record_dt=None`, "record every step", differs from leaving `record_dt` out).
 
 use std::time::Instant;
@@ -32,7 +32,7 @@ use crate::schedule::{self, PyMomentSchedule};
 use crate::simulate::{run_with, PySimResult};
 
 /// Keywords accepted by `simulate` and `with_options`.
-const OPTION_KEYS: [&str; 9] = [
+const OPTION_KEYS: [&str; 11] = [
     "integrator",
     "rtol",
     "atol",
@@ -42,6 +42,8 @@ const OPTION_KEYS: [&str; 9] = [
     "record_dt",
     "impact",
     "strict_contacts",
+    "max_events",
+    "wall_clock_budget",
 ];
 
 /// A simulation set-up: Table A1 parameters, the initial state, the joint-moment schedule and
@@ -148,6 +150,19 @@ pub(crate) fn apply_options(
                     }
                 };
             }
+            "max_events" => {
+                if !value.is_none() {
+                    options.max_events = crate::convert::count_arg(&value, "max_events")
+                        .map_err(|_| value_error(py, "max_events", "expected an int ≥ 1"))?;
+                }
+            }
+            "wall_clock_budget" => {
+                options.wall_clock_budget = if value.is_none() {
+                    None
+                } else {
+                    Some(real(py, "wall_clock_budget", &value)?)
+                };
+            }
             "strict_contacts" => {
                 options.strict_contacts = value
                     .extract::<bool>()
@@ -220,6 +235,8 @@ fn options_dict<'py>(py: Python<'py>, o: &SimOptions) -> PyResult<Bound<'py, PyD
     d.set_item("strict_contacts", o.strict_contacts)?;
     d.set_item("event_tol", o.event_tol)?;
     d.set_item("max_steps", o.max_steps)?;
+    d.set_item("max_events", o.max_events)?;
+    d.set_item("wall_clock_budget", o.wall_clock_budget)?;
     Ok(d)
 }
 
@@ -364,7 +381,8 @@ impl PyScenario {
     }
 
     /// The simulation options as a flat dict (`integrator, rtol, atol, h, h_max, t_max,
-    /// record_dt, impact, strict_contacts, event_tol, max_steps`).
+    /// record_dt, impact, strict_contacts, event_tol, max_steps, max_events,
+    /// wall_clock_budget`).
     #[getter]
     fn options<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         options_dict(py, &self.inner.options)
@@ -381,8 +399,13 @@ impl PyScenario {
 
     /// A new scenario whose schedule has `perturbations` (CLI grammar, e.g.
     /// `"left_ankle:phase1:+20%"`) applied in order.
-    fn with_perturbations(&self, py: Python<'_>, perturbations: Vec<String>) -> PyResult<Self> {
+    fn with_perturbations(
+        &self,
+        py: Python<'_>,
+        perturbations: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
         guard(|| {
+            let perturbations = crate::convert::str_list_arg(perturbations, "perturbations")?;
             let list = schedule::perturbations(py, &perturbations)?;
             let sched: MomentSchedule = self
                 .inner
@@ -432,7 +455,9 @@ impl PyScenario {
     }
 
     /// Simulate the step (GIL released). Keywords `integrator, rtol, atol, h, h_max, t_max,
-    /// record_dt, impact, strict_contacts` replace the scenario's options for this run.
+    /// record_dt, impact, strict_contacts, max_events, wall_clock_budget` (s) replace the
+    /// scenario's options for this run; `max_events` and `wall_clock_budget` end a step with
+    /// status `aborted` and the reason, not an exception.
     #[pyo3(signature = (**options))]
     fn simulate(
         &self,

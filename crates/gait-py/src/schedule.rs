@@ -14,7 +14,7 @@ use gait_core::schedule::{Interpolation, MomentSchedule, MomentTable, Perturbati
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert;
+use crate::convert::{self, arg};
 use crate::errors::{guard, value_error, IntoPyResult};
 
 /// Joint moments `M_ra, M_rk, M_rh, M_lh, M_lk, M_la` (N·m) as a function of time (s) and
@@ -109,15 +109,15 @@ impl PyMomentSchedule {
     /// A table read from CSV (columns `t` or `percent`, then `M_ra … M_la`; see the docs).
     /// `step_time` (s) is required for a `percent` column.
     #[staticmethod]
-    #[pyo3(signature = (path, *, interpolation = "cubic", step_time = None))]
+    #[pyo3(signature = (path, *, interpolation = "cubic".to_owned(), step_time = None))]
     fn from_csv(
         py: Python<'_>,
         path: std::path::PathBuf,
-        interpolation: &str,
-        step_time: Option<f64>,
+        #[pyo3(from_py_with = arg::interpolation)] interpolation: String,
+        #[pyo3(from_py_with = arg::step_time)] step_time: Option<f64>,
     ) -> PyResult<Self> {
         guard(|| {
-            let interp = self::interpolation(py, interpolation)?;
+            let interp = self::interpolation(py, &interpolation)?;
             let table = MomentTable::from_csv_path(&path, interp, step_time).into_py_result(py)?;
             Ok(Self {
                 inner: MomentSchedule::Table(table),
@@ -128,17 +128,19 @@ impl PyMomentSchedule {
     /// A table from knots `t` (n,) — seconds, or percent of a step of `step_time` s when
     /// `percent=True` — and `moments` (n, 6) in N·m.
     #[staticmethod]
-    #[pyo3(signature = (t, moments, *, interpolation = "cubic", percent = false, step_time = None))]
+    #[pyo3(signature = (
+        t, moments, *, interpolation = "cubic".to_owned(), percent = false, step_time = None
+    ))]
     fn from_arrays(
         py: Python<'_>,
         t: &Bound<'_, PyAny>,
         moments: &Bound<'_, PyAny>,
-        interpolation: &str,
+        #[pyo3(from_py_with = arg::interpolation)] interpolation: String,
         percent: bool,
-        step_time: Option<f64>,
+        #[pyo3(from_py_with = arg::step_time)] step_time: Option<f64>,
     ) -> PyResult<Self> {
         guard(|| {
-            let interp = self::interpolation(py, interpolation)?;
+            let interp = self::interpolation(py, &interpolation)?;
             let time_base = match (percent, step_time) {
                 (false, _) => TimeBase::Seconds,
                 (true, Some(step_time)) => TimeBase::Percent { step_time },
@@ -178,8 +180,9 @@ impl PyMomentSchedule {
 
     /// A new schedule with `perturbations` (CLI grammar, e.g. `"left_ankle:phase1:+20%"`)
     /// applied in order.
-    fn perturbed(&self, py: Python<'_>, perturbations: Vec<String>) -> PyResult<Self> {
+    fn perturbed(&self, py: Python<'_>, perturbations: &Bound<'_, PyAny>) -> PyResult<Self> {
         guard(|| {
+            let perturbations = convert::str_list_arg(perturbations, "perturbations")?;
             let list = self::perturbations(py, &perturbations)?;
             let inner = self.inner.clone().perturbed(list).into_py_result(py)?;
             Ok(Self { inner })
@@ -192,9 +195,9 @@ impl PyMomentSchedule {
     fn at<'py>(
         &self,
         py: Python<'py>,
-        t: f64,
+        #[pyo3(from_py_with = arg::t)] t: f64,
         phase: &Bound<'py, PyAny>,
-        phase_start: f64,
+        #[pyo3(from_py_with = arg::phase_start)] phase_start: f64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         guard(|| {
             let phase = convert::phase(phase)?;

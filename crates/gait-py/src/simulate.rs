@@ -23,6 +23,7 @@ use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyImportError;
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use crate::convert;
@@ -37,6 +38,14 @@ pub(crate) struct IntegratorArgs<'a> {
     pub h: f64,
 }
 
+/// The limits that end a step with status `aborted`: [`SimOptions::max_events`] and
+/// [`SimOptions::wall_clock_budget`] (s).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Limits {
+    pub max_events: usize,
+    pub wall_clock_budget: Option<f64>,
+}
+
 /// [`SimOptions`] from the keyword arguments, validated (errors name the argument).
 pub(crate) fn options(
     py: Python<'_>,
@@ -44,6 +53,7 @@ pub(crate) fn options(
     t_max: f64,
     recording: Recording,
     impact: &str,
+    limits: Limits,
 ) -> PyResult<SimOptions> {
     let choice = match integrator.name {
         "dopri5_fixed" => IntegratorChoice::Dopri5Fixed { h: integrator.h },
@@ -71,6 +81,8 @@ pub(crate) fn options(
         t_max,
         impact,
         recording,
+        max_events: limits.max_events,
+        wall_clock_budget: limits.wall_clock_budget,
         ..SimOptions::default()
     };
     options.validate().into_py_result(py)?;
@@ -115,10 +127,11 @@ pub(crate) fn run<'py>(
     t_max: f64,
     record_dt: Option<f64>,
     impact: &str,
+    limits: Limits,
 ) -> PyResult<PySimResult> {
     let init = initial_state(py, phase, theta, omega, S)?;
     let recording = record_dt.map_or(Recording::Steps, |dt| Recording::Interval { dt });
-    let options = options(py, integrator, t_max, recording, impact)?;
+    let options = options(py, integrator, t_max, recording, impact, limits)?;
     run_with(py, model.clone(), schedule.inner.clone(), &init, &options)
 }
 
@@ -132,13 +145,10 @@ pub(crate) fn run_with(
     options: &SimOptions,
 ) -> PyResult<PySimResult> {
     let init = *init;
-    let outcome = py.detach(|| {
-        let result = simulate(&model, &schedule, &init, options)?;
-        let derived = derive_all(&result.trajectory, &model, &schedule, init.s);
-        Ok::<_, gait_core::GaitError>((result, derived))
-    });
-    let (result, derived) = outcome.into_py_result(py)?;
-    PySimResult::new(py, result, &derived, model, schedule, init.s)
+    let result = py
+        .detach(|| simulate(&model, &schedule, &init, options))
+        .into_py_result(py)?;
+    Ok(PySimResult::new(result, model, schedule, init.s))
 }
 
 /// Derived quantities of every sample; a sample where they cannot be computed (e.g. the
@@ -229,6 +239,12 @@ fn frozen<T>(array: Bound<'_, T>) -> PyResult<Py<T>> {
 /// The outcome of `OnyshkoWinter.simulate`: status, events, summary and the recorded samples
 /// as read-only numpy arrays (one row per sample; at a transition both the pre- and
 /// post-reset states appear with the same time).
+///
+/// The arrays are built on first access and cached (the same array object every time):
+/// `t, phase, theta, omega` together from the samples, and `alpha, moments, grf,
+/// hip_spring, energy, points` together from the derived quantities of every sample
+/// (computed then, GIL released). A call that only reads the status or the summary pays for
+/// neither.
 #[pyclass(name = "Result", module = "gaitdyn", frozen)]
 pub(crate) struct PySimResult {
     summary: Summary,
@@ -236,10 +252,21 @@ pub(crate) struct PySimResult {
     model: ow::OnyshkoWinter,
     schedule: MomentSchedule,
     s: f64,
+    states: PyOnceLock<StateArrays>,
+    derived: PyOnceLock<DerivedArrays>,
+}
+
+/// The sampled state, as numpy arrays.
+struct StateArrays {
     t: Py<PyArray1<f64>>,
     phase: Py<PyArray1<i64>>,
     theta: Py<PyArray2<f64>>,
     omega: Py<PyArray2<f64>>,
+}
+
+/// The derived quantities of every sample, as numpy arrays (NaN rows where they cannot be
+/// computed).
+struct DerivedArrays {
     alpha: Py<PyArray2<f64>>,
     moments: Py<PyArray2<f64>>,
     grf: Py<PyArray2<f64>>,
@@ -249,58 +276,70 @@ pub(crate) struct PySimResult {
 }
 
 impl PySimResult {
-    fn new(
-        py: Python<'_>,
-        result: SimResult,
-        derived: &[Option<Derived>],
-        model: ow::OnyshkoWinter,
-        schedule: MomentSchedule,
-        s: f64,
-    ) -> PyResult<Self> {
-        let samples = &result.trajectory.samples;
-        let n = samples.len();
-        let nan = f64::NAN;
-        let t = Array1::from_iter(samples.iter().map(|smp| smp.t));
-        let phase = Array1::from_iter(samples.iter().map(|smp| i64::from(smp.phase.number())));
-        let theta = Array2::from_shape_fn((n, 7), |(i, j)| samples[i].y[j]);
-        let omega = Array2::from_shape_fn((n, 7), |(i, j)| samples[i].y[7 + j]);
-        let get = |i: usize, f: &dyn Fn(&Derived) -> f64| derived[i].as_ref().map_or(nan, f);
-        let alpha = Array2::from_shape_fn((n, 7), |(i, j)| get(i, &|d| d.qdd[j]));
-        let moments = Array2::from_shape_fn((n, N_MOMENTS), |(i, j)| get(i, &|d| d.moments[j]));
-        let grf = Array2::from_shape_fn((n, 4), |(i, j)| {
-            get(i, &|d| {
-                let left = d.grf.left.unwrap_or_else(gait_core::math::Vec2::zeros);
-                [d.grf.right.x, d.grf.right.y, left.x, left.y][j]
-            })
-        });
-        let hip_spring = Array2::from_shape_fn((n, 2), |(i, j)| get(i, &|d| d.hip_spring[j]));
-        let energy = Array2::from_shape_fn((n, 4), |(i, j)| {
-            get(i, &|d| {
-                let e = &d.energy;
-                [e.kinetic, e.gravitational, e.spring, e.total()][j]
-            })
-        });
-        let points = PyDict::new(py);
-        for p in Point::ALL {
-            let xy = Array2::from_shape_fn((n, 2), |(i, j)| get(i, &|d| d.points.get(p)[j]));
-            points.set_item(p.name(), frozen(xy.into_pyarray(py))?)?;
-        }
-        Ok(Self {
-            t: frozen(t.into_pyarray(py))?,
-            phase: frozen(phase.into_pyarray(py))?,
-            theta: frozen(theta.into_pyarray(py))?,
-            omega: frozen(omega.into_pyarray(py))?,
-            alpha: frozen(alpha.into_pyarray(py))?,
-            moments: frozen(moments.into_pyarray(py))?,
-            grf: frozen(grf.into_pyarray(py))?,
-            hip_spring: frozen(hip_spring.into_pyarray(py))?,
-            energy: frozen(energy.into_pyarray(py))?,
-            points: points.unbind(),
+    fn new(result: SimResult, model: ow::OnyshkoWinter, schedule: MomentSchedule, s: f64) -> Self {
+        Self {
             summary: result.summary,
             trajectory: result.trajectory,
             model,
             schedule,
             s,
+            states: PyOnceLock::new(),
+            derived: PyOnceLock::new(),
+        }
+    }
+
+    fn states(&self, py: Python<'_>) -> PyResult<&StateArrays> {
+        self.states.get_or_try_init(py, || {
+            let samples = &self.trajectory.samples;
+            let n = samples.len();
+            let t = Array1::from_iter(samples.iter().map(|smp| smp.t));
+            let phase = Array1::from_iter(samples.iter().map(|smp| i64::from(smp.phase.number())));
+            let theta = Array2::from_shape_fn((n, 7), |(i, j)| samples[i].y[j]);
+            let omega = Array2::from_shape_fn((n, 7), |(i, j)| samples[i].y[7 + j]);
+            Ok(StateArrays {
+                t: frozen(t.into_pyarray(py))?,
+                phase: frozen(phase.into_pyarray(py))?,
+                theta: frozen(theta.into_pyarray(py))?,
+                omega: frozen(omega.into_pyarray(py))?,
+            })
+        })
+    }
+
+    fn derived(&self, py: Python<'_>) -> PyResult<&DerivedArrays> {
+        self.derived.get_or_try_init(py, || {
+            let derived =
+                py.detach(|| derive_all(&self.trajectory, &self.model, &self.schedule, self.s));
+            let n = derived.len();
+            let nan = f64::NAN;
+            let get = |i: usize, f: &dyn Fn(&Derived) -> f64| derived[i].as_ref().map_or(nan, f);
+            let alpha = Array2::from_shape_fn((n, 7), |(i, j)| get(i, &|d| d.qdd[j]));
+            let moments = Array2::from_shape_fn((n, N_MOMENTS), |(i, j)| get(i, &|d| d.moments[j]));
+            let grf = Array2::from_shape_fn((n, 4), |(i, j)| {
+                get(i, &|d| {
+                    let left = d.grf.left.unwrap_or_else(gait_core::math::Vec2::zeros);
+                    [d.grf.right.x, d.grf.right.y, left.x, left.y][j]
+                })
+            });
+            let hip_spring = Array2::from_shape_fn((n, 2), |(i, j)| get(i, &|d| d.hip_spring[j]));
+            let energy = Array2::from_shape_fn((n, 4), |(i, j)| {
+                get(i, &|d| {
+                    let e = &d.energy;
+                    [e.kinetic, e.gravitational, e.spring, e.total()][j]
+                })
+            });
+            let points = PyDict::new(py);
+            for p in Point::ALL {
+                let xy = Array2::from_shape_fn((n, 2), |(i, j)| get(i, &|d| d.points.get(p)[j]));
+                points.set_item(p.name(), frozen(xy.into_pyarray(py))?)?;
+            }
+            Ok(DerivedArrays {
+                alpha: frozen(alpha.into_pyarray(py))?,
+                moments: frozen(moments.into_pyarray(py))?,
+                grf: frozen(grf.into_pyarray(py))?,
+                hip_spring: frozen(hip_spring.into_pyarray(py))?,
+                energy: frozen(energy.into_pyarray(py))?,
+                points: points.unbind(),
+            })
         })
     }
 }
@@ -321,62 +360,62 @@ impl PySimResult {
 
     /// Sample times (s), shape (n,).
     #[getter]
-    fn t(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
-        self.t.clone_ref(py)
+    fn t(&self, py: Python<'_>) -> PyResult<Py<PyArray1<f64>>> {
+        guard(|| Ok(self.states(py)?.t.clone_ref(py)))
     }
 
     /// Phase number 1–4 of each sample, shape (n,), int64.
     #[getter]
-    fn phase(&self, py: Python<'_>) -> Py<PyArray1<i64>> {
-        self.phase.clone_ref(py)
+    fn phase(&self, py: Python<'_>) -> PyResult<Py<PyArray1<i64>>> {
+        guard(|| Ok(self.states(py)?.phase.clone_ref(py)))
     }
 
     /// θ (rad), shape (n, 7).
     #[getter]
-    fn theta(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.theta.clone_ref(py)
+    fn theta(&self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        guard(|| Ok(self.states(py)?.theta.clone_ref(py)))
     }
 
     /// θ̇ (rad/s), shape (n, 7).
     #[getter]
-    fn omega(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.omega.clone_ref(py)
+    fn omega(&self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        guard(|| Ok(self.states(py)?.omega.clone_ref(py)))
     }
 
     /// θ̈ (rad/s²), shape (n, 7).
     #[getter]
-    fn alpha(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.alpha.clone_ref(py)
+    fn alpha(&self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        guard(|| Ok(self.derived(py)?.alpha.clone_ref(py)))
     }
 
     /// Joint moments (N·m), shape (n, 6), `MOMENT_NAMES` order.
     #[getter]
-    fn moments(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.moments.clone_ref(py)
+    fn moments(&self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        guard(|| Ok(self.derived(py)?.moments.clone_ref(py)))
     }
 
     /// Floor reactions (N), shape (n, 4): right x, y, left x, y (left is 0 outside Phase 1).
     #[getter]
-    fn grf(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.grf.clone_ref(py)
+    fn grf(&self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        guard(|| Ok(self.derived(py)?.grf.clone_ref(py)))
     }
 
     /// Hip spring-damper force on the left hip (N), shape (n, 2); 0 outside Phase 1.
     #[getter]
-    fn hip_spring(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.hip_spring.clone_ref(py)
+    fn hip_spring(&self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        guard(|| Ok(self.derived(py)?.hip_spring.clone_ref(py)))
     }
 
     /// Energies (J), shape (n, 4): kinetic, gravitational, spring, total.
     #[getter]
-    fn energy(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.energy.clone_ref(py)
+    fn energy(&self, py: Python<'_>) -> PyResult<Py<PyArray2<f64>>> {
+        guard(|| Ok(self.derived(py)?.energy.clone_ref(py)))
     }
 
     /// Named point positions (m): `POINT_NAMES` → shape (n, 2).
     #[getter]
-    fn points(&self, py: Python<'_>) -> Py<PyDict> {
-        self.points.clone_ref(py)
+    fn points(&self, py: Python<'_>) -> PyResult<Py<PyDict>> {
+        guard(|| Ok(self.derived(py)?.points.clone_ref(py)))
     }
 
     /// Events in time order, each a dict `name, t, percent, phase_before, phase_after`
@@ -435,8 +474,10 @@ impl PySimResult {
             let name = names.next().map_or("?", String::as_str);
             columns.set_item(name, values)
         };
-        put(self.t.bind(py).call_method0("copy")?)?;
-        put(self.phase.bind(py).call_method0("copy")?)?;
+        let st = self.states(py)?;
+        let dv = self.derived(py)?;
+        put(st.t.bind(py).call_method0("copy")?)?;
+        put(st.phase.bind(py).call_method0("copy")?)?;
         let column = |a: &Py<PyArray2<f64>>, j: usize| -> Bound<'py, PyAny> {
             a.bind(py)
                 .readonly()
@@ -446,15 +487,15 @@ impl PySimResult {
                 .into_pyarray(py)
                 .into_any()
         };
-        for a in [&self.theta, &self.omega, &self.alpha] {
+        for a in [&st.theta, &st.omega, &dv.alpha] {
             for j in 0..7 {
                 put(column(a, j))?;
             }
         }
         for j in 0..MOMENT_NAMES.len() {
-            put(column(&self.moments, j))?;
+            put(column(&dv.moments, j))?;
         }
-        let points = self.points.bind(py);
+        let points = dv.points.bind(py);
         for p in Point::ALL {
             let xy = points
                 .get_item(p.name())?
@@ -464,13 +505,13 @@ impl PySimResult {
             put(column(&xy, 1))?;
         }
         for j in 0..4 {
-            put(column(&self.grf, j))?;
+            put(column(&dv.grf, j))?;
         }
         for j in 0..2 {
-            put(column(&self.hip_spring, j))?;
+            put(column(&dv.hip_spring, j))?;
         }
         for j in 0..4 {
-            put(column(&self.energy, j))?;
+            put(column(&dv.energy, j))?;
         }
         pandas.getattr("DataFrame")?.call1((columns,))
     }

@@ -25,10 +25,11 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList, PyMapping, PyString};
 use rayon::prelude::*;
 
+use crate::convert::arg;
 use crate::errors::{value_error, GaitError};
 use crate::model::PyOnyshkoWinter;
 use crate::schedule::PyMomentSchedule;
-use crate::simulate::{initial_state, options, IntegratorArgs};
+use crate::simulate::{initial_state, options, IntegratorArgs, Limits};
 
 /// Variants per chunk: at least this many, or 16 per thread.
 const CHUNK: usize = 64;
@@ -211,12 +212,14 @@ fn object_column<'py>(py: Python<'py>, values: Vec<&str>) -> PyResult<Bound<'py,
     array.call((PyList::new(py, values)?,), Some(&kwargs))
 }
 
-/// Run one step per variant, in parallel; see the module docs.
+/// Run one step per variant, in parallel; see the module docs. `max_events` and
+/// `wall_clock_budget` (s, per variant) end a variant with status `aborted` and its reason.
 #[pyfunction]
 #[pyo3(signature = (
     model, schedule, theta, omega, *, S = None, perturbations, params = None, phase = None,
-    threads = None, integrator = "dopri5", rtol = 1e-6, atol = 1e-9, h = 1e-4, t_max = 1.5,
-    impact = "momentum", progress = None
+    threads = None, integrator = "dopri5".to_owned(), rtol = 1e-6, atol = 1e-9, h = 1e-4,
+    t_max = 1.5, impact = "momentum".to_owned(), max_events = 1000, wall_clock_budget = None,
+    progress = None
 ))]
 #[allow(clippy::too_many_arguments, non_snake_case)]
 pub(crate) fn sweep<'py>(
@@ -229,25 +232,31 @@ pub(crate) fn sweep<'py>(
     perturbations: &Bound<'py, PyAny>,
     params: Option<&Bound<'py, PyAny>>,
     phase: Option<&Bound<'py, PyAny>>,
-    threads: Option<usize>,
-    integrator: &str,
-    rtol: f64,
-    atol: f64,
-    h: f64,
-    t_max: f64,
-    impact: &str,
+    #[pyo3(from_py_with = arg::threads)] threads: Option<usize>,
+    #[pyo3(from_py_with = arg::integrator)] integrator: String,
+    #[pyo3(from_py_with = arg::rtol)] rtol: f64,
+    #[pyo3(from_py_with = arg::atol)] atol: f64,
+    #[pyo3(from_py_with = arg::h)] h: f64,
+    #[pyo3(from_py_with = arg::t_max)] t_max: f64,
+    #[pyo3(from_py_with = arg::impact)] impact: String,
+    #[pyo3(from_py_with = arg::max_events)] max_events: usize,
+    #[pyo3(from_py_with = arg::wall_clock_budget)] wall_clock_budget: Option<f64>,
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     // 1. Shared inputs: bad ones raise.
     let one = 1_i64.into_pyobject(py)?.into_any();
     let init = initial_state(py, phase.unwrap_or(&one), theta, omega, S)?;
     let args = IntegratorArgs {
-        name: integrator,
+        name: &integrator,
         rtol,
         atol,
         h,
     };
-    let mut options = options(py, &args, t_max, Recording::None, impact)?;
+    let limits = Limits {
+        max_events,
+        wall_clock_budget,
+    };
+    let mut options = options(py, &args, t_max, Recording::None, &impact, limits)?;
     options.track_peak_grf = true;
     let shared = Shared {
         model: model.inner.clone(),

@@ -32,6 +32,17 @@ Scenarios bundle the body, start state, moments and options (``Scenario.normal_w
 >>> gaitdyn.sweep_scenario(sc, [[], ["left_ankle:phase1:+20%"]], t_max=0.5)["status"].shape
 (2,)
 
+The 9-segment model of Hu, Lin, Abel & Allaire, built from body height (m) and mass (kg):
+
+>>> hu = gaitdyn.HuLinAbelAllaire(height=1.8, mass=75.0)
+>>> q = [3.14159, 2.3, 1.45, 1.5, 1.5708, 1.75, 1.65, 2.67]
+>>> qdd = hu.accelerations("single_support_toe_fixed", q, np.zeros(8), np.zeros(8))
+>>> inv = hu.inverse_dynamics("single_support_toe_fixed", q, np.zeros(8), qdd)
+>>> bool(np.abs(inv["tau"]).max() < 1e-9)
+True
+>>> hu.simulate("single_support_toe_fixed", q, np.zeros(8), t_end=0.05).status
+'end_time'
+
 Plots (``gaitdyn.plot``, needs the ``plot`` extra) and a command line (``python -m gaitdyn
 --help``) sit on top.
 """
@@ -46,12 +57,15 @@ from ._core import (
     GaitError,
     GaitOSError,
     GaitValueError,
+    HuLinAbelAllaire,
+    HuResult,
     MomentSchedule,
     OnyshkoWinter,
     Result,
     Scenario,
     SimulationError,
     __version__,
+    leg_inverse_dynamics,
     simulate,
     sweep,
 )
@@ -63,19 +77,31 @@ __all__ = [
     "GaitError",
     "GaitOSError",
     "GaitValueError",
+    "HuLinAbelAllaire",
+    "HuResult",
     "MomentSchedule",
     "OnyshkoWinter",
     "Result",
     "Scenario",
     "SimulationError",
     "__version__",
+    "leg_inverse_dynamics",
     "simulate",
     "sweep",
     "sweep_scenario",
 ]
 
 #: Options of ``sweep`` that ``sweep_scenario`` takes from the scenario unless given.
-_SWEEP_OPTIONS = ("integrator", "rtol", "atol", "h", "t_max", "impact")
+_SWEEP_OPTIONS = (
+    "integrator",
+    "rtol",
+    "atol",
+    "h",
+    "t_max",
+    "impact",
+    "max_events",
+    "wall_clock_budget",
+)
 
 
 def sweep_scenario(
@@ -90,8 +116,8 @@ def sweep_scenario(
     """One step per variant of ``scenario`` (``gaitdyn.sweep`` with the scenario's body,
     start state, schedule and options): variant ``i`` applies ``perturbations[i]`` (a list of
     CLI-grammar strings, e.g. ``["left_ankle:phase1:+20%"]``) and the Table A1 overrides
-    ``params[i]``. ``options`` (``integrator, rtol, atol, h, t_max, impact``) replace the
-    scenario's. The scenario's ``h_max``, fall criteria and ``strict_contacts`` are not
+    ``params[i]``. ``options`` (``integrator, rtol, atol, h, t_max, impact, max_events,
+    wall_clock_budget``) replace the scenario's. The scenario's ``h_max``, fall criteria and ``strict_contacts`` are not
     passed (``sweep`` uses its defaults). Returns ``sweep``'s dict of numpy columns."""
     if not isinstance(scenario, Scenario):
         raise GaitValueError(f"scenario: expected a gaitdyn.Scenario, got {type(scenario).__name__}")

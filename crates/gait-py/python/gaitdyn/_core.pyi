@@ -14,6 +14,8 @@ __all__ = [
     "GaitError",
     "GaitOSError",
     "GaitValueError",
+    "HuLinAbelAllaire",
+    "HuResult",
     "MomentSchedule",
     "OnyshkoWinter",
     "Result",
@@ -23,6 +25,7 @@ __all__ = [
     "_panic_for_tests",
     "_synthetic_step",
     "_time_simulate",
+    "leg_inverse_dynamics",
     "simulate",
     "sweep",
 ]
@@ -177,9 +180,13 @@ class OnyshkoWinter:
         t_max: float = 1.5,
         record_dt: float | None = 1e-3,
         impact: _Impact = "momentum",
+        max_events: int = 1000,
+        wall_clock_budget: float | None = None,
     ) -> Result:
         """One step (GIL released). ``phase`` defaults to 1, where ``S`` is required;
-        ``record_dt=None`` records every integrator step; ``h`` is the fixed-step size."""
+        ``record_dt=None`` records every integrator step; ``h`` is the fixed-step size.
+        More than ``max_events`` events, or more than ``wall_clock_budget`` s of run time,
+        end the step with status ``"aborted"`` and the reason (not an exception)."""
     def simulate_scenario(self, scenario: Scenario, **options: Any) -> Result:
         """The scenario's step (start, schedule, options) with this body; keywords as
         ``Scenario.simulate``."""
@@ -217,7 +224,8 @@ class MomentSchedule:
     def from_json(text: str) -> MomentSchedule: ...
     def to_json(self) -> str: ...
     def perturbed(self, perturbations: Sequence[str]) -> MomentSchedule:
-        """A new schedule with CLI-grammar perturbations, e.g. ``"left_ankle:phase1:+20%"``."""
+        """A new schedule with CLI-grammar perturbations, e.g. ``["left_ankle:phase1:+20%"]``
+        (a list: a bare str raises TypeError)."""
     def at(self, t: float, phase: _Phase, phase_start: float = 0.0) -> _FloatArray:
         """The six moments (N·m), shape (6,)."""
     @property
@@ -226,7 +234,8 @@ class MomentSchedule:
 
 @final
 class Result:
-    """The outcome of ``OnyshkoWinter.simulate``; arrays are read-only, one row per sample."""
+    """The outcome of ``OnyshkoWinter.simulate``; arrays are read-only, one row per sample,
+    built on first access and cached."""
 
     @property
     def status(self) -> Literal["completed", "fell", "diverged", "time_limit", "aborted"]: ...
@@ -290,13 +299,16 @@ def sweep(
     h: float = 1e-4,
     t_max: float = 1.5,
     impact: _Impact = "momentum",
+    max_events: int = 1000,
+    wall_clock_budget: float | None = None,
     progress: Callable[[int, int], object] | None = None,
 ) -> _SweepTable:
     """One step per variant, in parallel with the GIL released; rows in input order and
     independent of ``threads``. A variant with bad inputs gets status ``"error"`` and a
     message in ``error``. ``progress(done, total)`` is called after each chunk; Ctrl-C
     stops after the running chunk and returns every finished row, the others with status
-    ``"interrupted"``."""
+    ``"interrupted"``. ``max_events`` and ``wall_clock_budget`` (s, per variant) end a
+    variant with status ``"aborted"`` and its ``reason``."""
 
 def _synthetic_step() -> tuple[MomentSchedule, _FloatArray, _FloatArray, float]:
     """A fast four-transition step of gait-core's fixtures (tests): (schedule, θ, θ̇, S)."""
@@ -316,13 +328,16 @@ class _ScenarioOptions(TypedDict):
     strict_contacts: bool
     event_tol: float
     max_steps: int
+    max_events: int
+    wall_clock_budget: float | None
 
 @final
 class Scenario:
     """Body (Table A1), initial state, moment schedule and options. Immutable.
 
     Keyword options of ``simulate`` / ``with_options``: ``integrator, rtol, atol, h, h_max,
-    t_max, record_dt, impact, strict_contacts``; the others keep the scenario's values."""
+    t_max, record_dt, impact, strict_contacts, max_events, wall_clock_budget``; the others
+    keep the scenario's values."""
 
     @staticmethod
     def normal_walking() -> Scenario: ...
@@ -371,3 +386,238 @@ def simulate(scenario: Scenario, **options: Any) -> Result:
 
 def _time_simulate(scenario: Scenario, repeats: int, **options: Any) -> list[float]:
     """Seconds of each of ``repeats`` bare gait-core simulate calls (benchmarks)."""
+
+_HuCase: TypeAlias = Literal[
+    "single_support_toe_fixed",
+    "single_support_toe_sliding",
+    "double_support_fixed",
+    "double_support_sliding",
+    "toe_sliding_heel_fixed",
+    "toe_fixed_heel_sliding",
+]
+# None (k = 0), a constant ratio k = F_x / F_y, {"mu": μ, "v0": m/s} (k = −μ tanh(ẋ / v0)) or
+# {"velocities": [...], "ratios": [...]} (a table k(ẋ)).
+_Friction: TypeAlias = float | Mapping[str, Any] | None
+# None (zero), (8,) constant, (times (n,), values (n, 8)) table, or tau(t, theta, omega).
+_HuMoments: TypeAlias = (
+    _ArrayLike
+    | tuple[_ArrayLike, _ArrayLike]
+    | Callable[[float, _FloatArray, _FloatArray], _ArrayLike]
+    | None
+)
+
+class _HuForward(TypedDict):
+    theta_ddot: _FloatArray  # (8,) rad/s²
+    x_t_ddot: float  # m/s²
+    forces: _FloatArray  # (18,) N, FORCES order
+    toe_force: _FloatArray  # (2,) N, ground on the stance toe
+    heel_force: _FloatArray  # (2,) N, ground on the swing heel
+    heel_velocity: _FloatArray  # (2,) m/s
+    heel_acceleration: _FloatArray  # (2,) m/s²
+    cg_accelerations: _FloatArray  # (16,) m/s²
+
+class _HuInverse(TypedDict):
+    tau: _FloatArray  # (8,) N·m, TORQUES order
+    forces: _FloatArray  # (18,) N
+    toe_force: _FloatArray  # (2,) N
+    heel_force: _FloatArray  # (2,) N
+
+class _HuEnergy(TypedDict):
+    kinetic: float
+    potential: float
+    total: float
+
+class _HuEvent(TypedDict):
+    t: float
+    kind: Literal[
+        "heel_strike", "heel_off", "toe_off", "toe_slip", "toe_stick", "heel_slip", "heel_stick"
+    ]
+    case_before: _HuCase
+    case_after: _HuCase
+
+class _HuPiece(TypedDict):
+    case: _HuCase
+    t_start: float
+    t_end: float
+    samples: int
+    constraint_drift: float  # m
+
+@final
+class HuLinAbelAllaire:
+    """The nine-segment walker of Hu, Lin, Abel & Allaire: eight segments (stance toe,
+    hindfoot, shank, thigh, HAT, swing thigh, shank, foot), θ absolute (rad), contacts at the
+    stance toe tip (x_t, 0) and the swing heel eliminated per contact case.
+
+    ``HuLinAbelAllaire(height=1.8, mass=75.0)`` (m, kg; Winter's tables) or
+    ``HuLinAbelAllaire(body=dict_or_json)``; keyword-only."""
+
+    CASES: Final[tuple[_HuCase, ...]]
+    SEGMENTS: Final[tuple[str, ...]]
+    TORQUES: Final[tuple[str, ...]]
+    FORCES: Final[tuple[str, ...]]
+    LANDMARKS: Final[tuple[str, ...]]
+
+    def __new__(
+        cls,
+        *,
+        height: float | None = None,
+        mass: float | None = None,
+        body: Mapping[str, Any] | str | None = None,
+        gravity: float | None = None,
+        toe_length_fraction: float | None = None,
+        toe_mass_fraction: float | None = None,
+        ankle_from_heel_fraction: float | None = None,
+    ) -> HuLinAbelAllaire: ...
+    @property
+    def body(self) -> dict[str, Any]:
+        """``segments`` (8 × mass kg, inertia kg·m², length m, cg_from_distal m, cg_normal m)
+        and ``swing_heel`` (along, normal m)."""
+    def to_json(self) -> str: ...
+    @property
+    def total_mass(self) -> float:
+        """kg."""
+    @property
+    def gravity(self) -> float:
+        """m/s²."""
+    def accelerations(
+        self,
+        case: _HuCase,
+        theta: _ArrayLike,
+        omega: _ArrayLike,
+        tau: _ArrayLike,
+        *,
+        x_t: float | None = None,
+        x_t_dot: float | None = None,
+        toe_friction: _Friction = None,
+        heel_friction: _Friction = None,
+    ) -> _FloatArray:
+        """θ̈ (8,) rad/s² from θ (8,) rad, θ̇ (8,) rad/s, τ (8,) N·m."""
+    def forward_dynamics(
+        self,
+        case: _HuCase,
+        theta: _ArrayLike,
+        omega: _ArrayLike,
+        tau: _ArrayLike,
+        *,
+        x_t: float | None = None,
+        x_t_dot: float | None = None,
+        toe_friction: _Friction = None,
+        heel_friction: _Friction = None,
+    ) -> _HuForward: ...
+    def inverse_dynamics(
+        self,
+        case: _HuCase,
+        theta: _ArrayLike,
+        omega: _ArrayLike,
+        alpha: _ArrayLike,
+        *,
+        x_t: float | None = None,
+        x_t_dot: float | None = None,
+        x_t_ddot: float | None = None,
+        heel_force: _ArrayLike | None = None,
+    ) -> _HuInverse:
+        """τ and F for θ̈ = ``alpha``; ``heel_force`` (2,) N is required in double support."""
+    def energy(
+        self,
+        theta: _ArrayLike,
+        omega: _ArrayLike,
+        *,
+        x_t: float | None = None,
+        x_t_dot: float | None = None,
+    ) -> _HuEnergy:
+        """J."""
+    def landmarks(self, theta: _ArrayLike, *, x_t: float | None = None) -> dict[str, _FloatArray]:
+        """LANDMARKS → (2,) m."""
+    def simulate(
+        self,
+        case: _HuCase,
+        theta: _ArrayLike,
+        omega: _ArrayLike,
+        *,
+        t_end: float,
+        tau: _HuMoments = None,
+        x_t: float | None = None,
+        x_t_dot: float | None = None,
+        t0: float | None = None,
+        rtol: float | None = None,
+        atol: float | None = None,
+        h_max: float | None = None,
+        toe_mu_static: float | None = None,
+        toe_mu_kinetic: float | None = None,
+        heel_mu_static: float | None = None,
+        heel_mu_kinetic: float | None = None,
+        max_transitions: int | None = None,
+        samples_per_step: int | None = None,
+    ) -> HuResult:
+        """Forward simulation with contact-case switching until ``t_end`` (s) or toe-off.
+        Defaults: rtol 1e-10, atol 1e-12, h_max 2e-3 s, μ_s 0.8, μ_k 0.6, 50 transitions."""
+
+@final
+class HuResult:
+    """The outcome of ``HuLinAbelAllaire.simulate``; arrays are read-only, one row per sample."""
+
+    @property
+    def status(self) -> Literal["toe_off", "end_time", "gave_up", "max_transitions"]: ...
+    @property
+    def reason(self) -> str: ...
+    @property
+    def t_final(self) -> float:
+        """s."""
+    @property
+    def final_case(self) -> _HuCase: ...
+    @property
+    def t(self) -> _FloatArray:
+        """(n,) s."""
+    @property
+    def theta(self) -> _FloatArray:
+        """(n, 8) rad."""
+    @property
+    def omega(self) -> _FloatArray:
+        """(n, 8) rad/s."""
+    @property
+    def x_t(self) -> _FloatArray:
+        """(n,) m."""
+    @property
+    def x_t_dot(self) -> _FloatArray:
+        """(n,) m/s."""
+    @property
+    def heel(self) -> _FloatArray:
+        """(n, 2) m, swing heel."""
+    @property
+    def case(self) -> _ObjectArray:
+        """(n,) case names."""
+    @property
+    def events(self) -> list[_HuEvent]: ...
+    @property
+    def pieces(self) -> list[_HuPiece]: ...
+    def __len__(self) -> int: ...
+
+class _LegLoads(TypedDict):
+    ankle_force: _FloatArray  # (2,) or (n, 2) N, on the foot
+    ankle_moment: float | _FloatArray  # N·m, on the foot (< 0 plantarflexor)
+    knee_force: _FloatArray
+    knee_moment: float | _FloatArray  # on the leg (> 0 extensor)
+    hip_force: _FloatArray
+    hip_moment: float | _FloatArray  # on the thigh (< 0 extensor)
+
+def leg_inverse_dynamics(
+    *,
+    foot_cg: _ArrayLike,
+    foot_cg_acceleration: _ArrayLike,
+    foot_alpha: _ArrayLike,
+    leg_cg: _ArrayLike,
+    leg_cg_acceleration: _ArrayLike,
+    leg_alpha: _ArrayLike,
+    thigh_cg: _ArrayLike,
+    thigh_cg_acceleration: _ArrayLike,
+    thigh_alpha: _ArrayLike,
+    ankle: _ArrayLike,
+    knee: _ArrayLike,
+    hip: _ArrayLike,
+    ground_force: _ArrayLike | None = None,
+    cop: _ArrayLike | None = None,
+    params: Mapping[str, Mapping[str, float]] | None = None,
+    gravity: float = 9.81,
+) -> _LegLoads:
+    """Winter's bottom-up leg inverse dynamics (foot → leg → thigh) for one frame ((2,),
+    scalars) or n frames ((n, 2), (n,)); m, m/s², rad/s², N."""
