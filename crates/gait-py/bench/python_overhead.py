@@ -10,7 +10,11 @@
    is what the binding adds: argument/option conversion, the derived quantities of every
    sample (θ̈, moments, floor reactions, energy, 17 points) and the numpy arrays.
    ``record_dt=None`` records every integrator step; ``record_dt=1.0`` is the minimal
-   recording available from Python (start, the transitions and the end).
+   recording available from Python (start, the transitions and the end). The Result builds
+   its arrays (and the derived quantities) on first access, so a call that reads only the
+   status or summary pays for neither; "paired" columns interleave the Python call and a
+   bare Rust call and take the median of the differences (robust to a loaded machine), once
+   without and once with reading every array.
 2. ``gaitdyn.sweep_scenario`` over ``--variants`` variants (random left-ankle percent
    perturbations in Phase 1, seeded), threads=1 and threads=2, median of 3.
 """
@@ -43,6 +47,31 @@ def median_call(f, runs: int) -> float:
     return statistics.median(times)
 
 
+ARRAYS = ("t", "phase", "theta", "omega", "alpha", "moments", "grf", "hip_spring", "energy",
+          "points")
+
+
+def touch_all(res: gaitdyn.Result) -> None:
+    """Read every array of a result (what the eager Result built on every call)."""
+    for name in ARRAYS:
+        getattr(res, name)
+
+
+def paired_overhead(sc: gaitdyn.Scenario, record_dt, runs: int, touch: bool) -> float:
+    """Median over ``runs`` of (Python call time − Rust time of the next bare call), the two
+    interleaved so that both see the same machine load."""
+    diffs = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        res = gaitdyn.simulate(sc, record_dt=record_dt)
+        if touch:
+            touch_all(res)
+        py = time.perf_counter() - t0
+        rust = _core._time_simulate(sc, 1, record_dt=record_dt)[0]
+        diffs.append(py - rust)
+    return statistics.median(diffs)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=20)
@@ -57,14 +86,21 @@ def main() -> None:
         py = median_call(lambda rd=record_dt: gaitdyn.simulate(sc, record_dt=rd), args.runs)
         _core._time_simulate(sc, 1, record_dt=record_dt)
         rust = statistics.median(_core._time_simulate(sc, args.runs, record_dt=record_dt))
-        rows.append((label, n, py, rust))
+        paired = paired_overhead(sc, record_dt, args.runs, touch=False)
+        touched = paired_overhead(sc, record_dt, args.runs, touch=True)
+        rows.append((label, n, py, rust, paired, touched))
 
     print(f"## one simulate call, synthetic step (median of {args.runs})\n")
-    print("| recording | samples | Python `gaitdyn.simulate` | Rust `simulate` (inside) | overhead |")
-    print("|---|---|---|---|---|")
-    for label, n, py, rust in rows:
+    print("| recording | samples | Python `gaitdyn.simulate` | Rust `simulate` (inside) | "
+          "overhead | paired overhead | paired, every array read |")
+    print("|---|---|---|---|---|---|---|")
+    for label, n, py, rust, paired, touched in rows:
         print(f"| {label} | {n} | {py * 1e3:.3f} ms | {rust * 1e3:.3f} ms | "
-              f"{(py - rust) * 1e3:+.3f} ms ({py / rust:.2f}×) |")
+              f"{(py - rust) * 1e3:+.3f} ms ({py / rust:.2f}×) | {paired * 1e6:+.1f} µs | "
+              f"{touched * 1e6:+.1f} µs |")
+    print("\n(paired: each Python call followed by one bare Rust call, median of the "
+          "differences; the arrays are built on first access, so the last column is what a "
+          "caller that reads them all pays)")
 
     rng = np.random.default_rng(20240611)
     pct = rng.uniform(-30.0, 30.0, args.variants)

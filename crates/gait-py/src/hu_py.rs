@@ -1414,17 +1414,20 @@ pub(crate) fn leg_inverse_dynamics<'py>(
     })
 }
 
-/// Body parameters from a dict or JSON text (validated by gait-core; errors name the field).
+/// Body parameters from a dict or JSON text (parsed by Python's `json`, which round-trips
+/// floats exactly), validated by gait-core; errors name the field (`body.segments[2].mass`).
 fn body_params(obj: &Bound<'_, PyAny>) -> PyResult<BodyParams> {
     let py = obj.py();
-    let text = if let Ok(s) = obj.cast::<PyString>() {
-        s.to_cow()?.into_owned()
-    } else if obj.cast::<PyMapping>().is_ok() {
-        json(py)?
-            .call_method1("dumps", (obj,))
-            .map_err(|e| value_error(py, "body", format!("not JSON-serialisable: {e}")))?
-            .extract()?
+    let parsed;
+    let obj = if obj.is_instance_of::<PyString>() {
+        parsed = json(py)?
+            .call_method1("loads", (obj,))
+            .map_err(|e| value_error(py, "body", format!("invalid JSON: {e}")))?;
+        &parsed
     } else {
+        obj
+    };
+    if obj.cast::<PyMapping>().is_err() {
         return Err(type_error(
             "body",
             format!(
@@ -1432,10 +1435,128 @@ fn body_params(obj: &Bound<'_, PyAny>) -> PyResult<BodyParams> {
                 type_name(obj)
             ),
         ));
+    }
+    let top = mapping(obj, "body")?;
+    check_keys(&top, "body", &["segments", "swing_heel"])?;
+    let segments_obj = required(&top, "body", "segments")?;
+    if segments_obj.is_instance_of::<PyString>() {
+        return Err(value_error(
+            py,
+            "body.segments",
+            "expected a list of 8 dicts, got str",
+        ));
+    }
+    let list: Vec<Bound<'_, PyAny>> = segments_obj
+        .extract()
+        .map_err(|_| value_error(py, "body.segments", "expected a list of 8 dicts"))?;
+    if list.len() != gait_core::hu::body::NUM_SEGMENTS {
+        return Err(value_error(
+            py,
+            "body.segments",
+            format!(
+                "expected 8 segments ({}), got {}",
+                gait_core::hu::body::SEGMENT_NAMES.join(", "),
+                list.len()
+            ),
+        ));
+    }
+    let mut segments = [gait_core::hu::SegmentParams {
+        mass: 0.0,
+        inertia: 0.0,
+        length: 0.0,
+        cg_from_distal: 0.0,
+        cg_normal: 0.0,
+    }; gait_core::hu::body::NUM_SEGMENTS];
+    for (i, (slot, seg)) in segments.iter_mut().zip(&list).enumerate() {
+        let name = format!("body.segments[{i}]");
+        let m = mapping(seg, &name)?;
+        check_keys(
+            &m,
+            &name,
+            &["mass", "inertia", "length", "cg_from_distal", "cg_normal"],
+        )?;
+        let field = |key: &str| -> PyResult<f64> {
+            real_value(&required(&m, &name, key)?, &format!("{name}.{key}"))
+        };
+        *slot = gait_core::hu::SegmentParams {
+            mass: field("mass")?,
+            inertia: field("inertia")?,
+            length: field("length")?,
+            cg_from_distal: field("cg_from_distal")?,
+            cg_normal: if m.contains("cg_normal")? {
+                field("cg_normal")?
+            } else {
+                0.0
+            },
+        };
+    }
+    let heel = mapping(&required(&top, "body", "swing_heel")?, "body.swing_heel")?;
+    check_keys(&heel, "body.swing_heel", &["along", "normal"])?;
+    let heel_field = |key: &str| -> PyResult<f64> {
+        let name = format!("body.swing_heel.{key}");
+        real_value(&required(&heel, "body.swing_heel", key)?, &name)
     };
-    BodyParams::from_json_str(&text).map_err(|e| match e {
-        e @ CoreError::InvalidParameter { .. } => value_error(py, "body", e),
-        CoreError::Parse { reason, .. } => value_error(py, "body", reason),
-        e => value_error(py, "body", e),
+    let swing_heel = gait_core::hu::LocalPoint {
+        along: heel_field("along")?,
+        normal: heel_field("normal")?,
+    };
+    BodyParams::from_segments(segments, swing_heel).map_err(|e| value_error(py, "body", e))
+}
+
+/// A real number (not a bool) inside a parameter structure; a `GaitValueError` naming the
+/// field otherwise (range checks are gait-core's).
+fn real_value(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    if obj.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(value_error(
+            obj.py(),
+            name,
+            "expected a real number, got bool",
+        ));
+    }
+    obj.extract::<f64>().map_err(|_| {
+        value_error(
+            obj.py(),
+            name,
+            format!("expected a real number, got {}", type_name(obj)),
+        )
     })
+}
+
+/// `obj` as a mapping, or a `GaitValueError` naming `name`.
+fn mapping<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyMapping>> {
+    obj.cast::<PyMapping>().cloned().map_err(|_| {
+        value_error(
+            obj.py(),
+            name,
+            format!("expected a dict, got {}", type_name(obj)),
+        )
+    })
+}
+
+/// `m[key]`, or a `GaitValueError` "name: missing `key`".
+fn required<'py>(m: &Bound<'py, PyMapping>, name: &str, key: &str) -> PyResult<Bound<'py, PyAny>> {
+    if m.contains(key)? {
+        m.get_item(key)
+    } else {
+        Err(value_error(m.py(), name, format!("missing `{key}`")))
+    }
+}
+
+/// Every key of `m` is one of `allowed`.
+fn check_keys(m: &Bound<'_, PyMapping>, name: &str, allowed: &[&str]) -> PyResult<()> {
+    for key in m.keys()?.iter() {
+        let ok = key
+            .cast::<PyString>()
+            .ok()
+            .and_then(|k| k.to_cow().ok().map(|k| allowed.contains(&k.as_ref())))
+            .unwrap_or(false);
+        if !ok {
+            return Err(value_error(
+                m.py(),
+                &format!("{name}.{key}"),
+                format!("unknown field (expected {})", allowed.join(", ")),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -144,3 +144,25 @@ def test_sweep_scenario_options(synthetic):
     assert list(t["status"]) == ["time_limit"]
     with pytest.raises(gaitdyn.GaitValueError, match="record_dt"):
         gaitdyn.sweep_scenario(synthetic, [[]], record_dt=None)
+
+
+def test_limits_as_scenario_options(synthetic):
+    r = gaitdyn.simulate(synthetic, wall_clock_budget=1e-9)
+    assert r.status == "aborted" and "wall-clock budget" in r.reason
+    r = synthetic.simulate(max_events=2)
+    assert r.status == "aborted" and "event chattering" in r.reason
+    limited = synthetic.with_options(max_events=5, wall_clock_budget=30.0)
+    assert limited.options["max_events"] == 5
+    assert limited.options["wall_clock_budget"] == 30.0
+    assert synthetic.options["max_events"] == 1000
+    assert synthetic.options["wall_clock_budget"] is None
+    assert limited.with_options(wall_clock_budget=None).options["wall_clock_budget"] is None
+    assert gaitdyn.Scenario.from_toml(limited.to_toml()).options["max_events"] == 5
+    table = gaitdyn.sweep_scenario(synthetic, [[], []], wall_clock_budget=1e-9)
+    assert list(table["status"]) == ["aborted", "aborted"]
+    table = gaitdyn.sweep_scenario(limited.with_options(max_events=2), [[]])
+    assert list(table["status"]) == ["aborted"]
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^max_events:"):
+        synthetic.with_options(max_events=0)
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^wall_clock_budget:"):
+        synthetic.with_options(wall_clock_budget=-1.0)

@@ -71,3 +71,31 @@ def test_from_csv(tmp_path):
         gaitdyn.MomentSchedule.from_csv(path)  # 2 rows: too few for a cubic spline
     with pytest.raises(gaitdyn.GaitOSError):
         gaitdyn.MomentSchedule.from_csv(tmp_path / "missing.csv")
+
+
+def test_perturbed_wants_a_list_and_says_so():
+    schedule = gaitdyn.MomentSchedule.constant([0.0] * 6)
+    with pytest.raises(TypeError, match=r"^perturbations: expected a list of str, got str "
+                       r"\(wrap a single one in a list: \['la:p1:\+20%'\]\)"):
+        schedule.perturbed("la:p1:+20%")
+    with pytest.raises(TypeError, match=r"^perturbations\[1\]: expected a str, got int"):
+        schedule.perturbed(["la:p1:+20%", 5])
+    with pytest.raises(TypeError, match=r"^perturbations: expected a list of str, got int"):
+        schedule.perturbed(5)
+    assert schedule.perturbed(("la:p1:+20%",)).kind == "perturbed"  # any sequence
+    sc = gaitdyn.Scenario.normal_walking()
+    with pytest.raises(TypeError, match=r"^perturbations: expected a list of str, got str"):
+        sc.with_perturbations("left_ankle:phase1:+20%")
+
+
+def test_wrongly_typed_floats_name_the_argument(tmp_path):
+    schedule = gaitdyn.MomentSchedule.constant([1.0] * 6)
+    with pytest.raises(TypeError, match=r"^t: expected a real number, got str"):
+        schedule.at("0.1", 1)
+    with pytest.raises(TypeError, match=r"^phase_start: expected a real number, got str"):
+        schedule.at(0.1, 1, "0")
+    with pytest.raises(TypeError, match=r"^step_time: expected a real number or None, got str"):
+        gaitdyn.MomentSchedule.from_arrays([0, 50, 100], np.zeros((3, 6)), percent=True,
+                                           step_time="0.6")
+    with pytest.raises(TypeError, match=r"^interpolation: expected a str, got int"):
+        gaitdyn.MomentSchedule.from_arrays([0, 1], np.zeros((2, 6)), interpolation=3)

@@ -122,3 +122,90 @@ def test_make_consistent(model, step):
     assert report["max_delta_theta"] < 1e-2
     assert max(report["residual"]) < 1e-8
     np.testing.assert_allclose(theta + 1e-3 + report["delta_theta"], th)
+
+
+# --- lazy arrays -----------------------------------------------------------------------
+
+
+def test_arrays_are_built_once_and_cached(model, step):
+    """The Result builds its arrays on first access; later reads return the same object, and
+    a fresh result's arrays equal those of a result whose arrays were read at once."""
+    schedule, theta, omega, S = step
+    a = model.simulate(schedule, theta, omega, S=S)
+    assert a.status == "completed" and a.summary["n_rhs"] > 0  # no array read yet
+    b = model.simulate(schedule, theta, omega, S=S)
+    for name in ("t", "phase", "theta", "omega", "alpha", "moments", "grf", "hip_spring",
+                 "energy"):
+        first = getattr(a, name)
+        assert getattr(a, name) is first, name
+        assert not first.flags.writeable, name
+        assert np.array_equal(first, getattr(b, name), equal_nan=True), name
+    assert a.points is a.points
+    assert set(a.points) == set(gaitdyn.POINT_NAMES)
+    for p in gaitdyn.POINT_NAMES:
+        assert np.array_equal(a.points[p], b.points[p])
+
+
+def test_derived_arrays_agree_with_the_model(model, result, step):
+    """θ̈ of recorded samples is the model's accelerations at that state and moment."""
+    for i in (len(result.t) // 10, len(result.t) // 2):
+        phase = int(result.phase[i])
+        qdd = model.accelerations(
+            phase, result.theta[i], result.omega[i], result.moments[i], S=step[3]
+        )
+        assert np.allclose(qdd, result.alpha[i], rtol=1e-12, atol=1e-9)
+
+
+def test_to_pandas_before_any_array_access(model, step):
+    pytest.importorskip("pandas")
+    schedule, theta, omega, S = step
+    r = model.simulate(schedule, theta, omega, S=S)
+    df = r.to_pandas()
+    assert len(df) == len(r) and np.array_equal(df.iloc[:, 0].to_numpy(), r.t)
+
+
+# --- limits: max_events, wall_clock_budget ---------------------------------------------
+
+
+def test_max_events_and_wall_clock_budget_end_the_step_as_aborted(model, step):
+    schedule, theta, omega, S = step
+    r = model.simulate(schedule, theta, omega, S=S, max_events=2)
+    assert r.status == "aborted" and "event chattering" in r.reason
+    assert "aborted" in repr(r)
+    r = model.simulate(schedule, theta, omega, S=S, wall_clock_budget=1e-9)
+    assert r.status == "aborted" and "wall-clock budget" in r.reason
+    assert r.summary["status"] == "aborted"
+    r = model.simulate(schedule, theta, omega, S=S, max_events=1000, wall_clock_budget=60.0)
+    assert r.status == "completed"
+
+
+def test_limits_are_checked(model, step):
+    schedule, theta, omega, S = step
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^max_events: must be ≥ 1"):
+        model.simulate(schedule, theta, omega, S=S, max_events=0)
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^max_events: must be ≥ 0, got -3"):
+        model.simulate(schedule, theta, omega, S=S, max_events=-3)
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^wall_clock_budget: must be finite and > 0"):
+        model.simulate(schedule, theta, omega, S=S, wall_clock_budget=0.0)
+    with pytest.raises(TypeError, match=r"^wall_clock_budget: expected a real number or None"):
+        model.simulate(schedule, theta, omega, S=S, wall_clock_budget="1s")
+    with pytest.raises(TypeError, match=r"^max_events: expected an int ≥ 0, got float"):
+        model.simulate(schedule, theta, omega, S=S, max_events=2.5)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"rtol": "tight"}, r"^rtol: expected a real number, got str"),
+        ({"atol": None}, r"^atol: expected a real number, got NoneType"),
+        ({"h": [1e-4]}, r"^h: expected a real number, got list"),
+        ({"t_max": True}, r"^t_max: expected a real number, got bool"),
+        ({"record_dt": "1ms"}, r"^record_dt: expected a real number or None, got str"),
+        ({"integrator": 4}, r"^integrator: expected a str, got int"),
+        ({"impact": None}, r"^impact: expected a str, got NoneType"),
+    ],
+)
+def test_wrongly_typed_keywords_name_the_argument(model, step, kwargs, message):
+    schedule, theta, omega, S = step
+    with pytest.raises(TypeError, match=message):
+        model.simulate(schedule, theta, omega, S=S, **kwargs)

@@ -135,3 +135,33 @@ def test_ctrl_c_returns_the_finished_rows_and_marks_the_rest(step):
     assert first > 0 and all(s == "interrupted" for s in status[first:])
     assert all(s != "interrupted" for s in status[:first])
     assert all("interrupted" in e for e in table["error"][first:])
+
+
+def test_limits_give_aborted_rows_not_exceptions(model, step):
+    schedule, theta, omega, S = step
+    perts = [[], ["left_ankle:phase1:+10%"]]
+    t = gaitdyn.sweep(
+        model, schedule, theta, omega, S=S, perturbations=perts, wall_clock_budget=1e-9
+    )
+    assert list(t["status"]) == ["aborted", "aborted"]
+    assert all("wall-clock budget" in r for r in t["reason"])
+    assert list(t["error"]) == ["", ""]
+    t = gaitdyn.sweep(model, schedule, theta, omega, S=S, perturbations=perts, max_events=2)
+    assert list(t["status"]) == ["aborted", "aborted"]
+    assert all("event chattering" in r for r in t["reason"])
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^max_events: must be ≥ 1"):
+        gaitdyn.sweep(model, schedule, theta, omega, S=S, perturbations=perts, max_events=0)
+
+
+def test_wrongly_typed_keywords_name_the_argument(model, step):
+    schedule, theta, omega, S = step
+    for kwargs, message in (
+        ({"rtol": "x"}, "^rtol: expected a real number, got str"),
+        ({"t_max": None}, "^t_max: expected a real number, got NoneType"),
+        ({"threads": "2"}, "^threads: expected an int ≥ 0, got str"),
+        ({"wall_clock_budget": "1"}, "^wall_clock_budget: expected a real number or None"),
+    ):
+        with pytest.raises(TypeError, match=message):
+            gaitdyn.sweep(
+                model, schedule, theta, omega, S=S, perturbations=[[]], **kwargs
+            )

@@ -117,8 +117,8 @@ def sweep_scenario(
     start state, schedule and options): variant ``i`` applies ``perturbations[i]`` (a list of
     CLI-grammar strings, e.g. ``["left_ankle:phase1:+20%"]``) and the Table A1 overrides
     ``params[i]``. ``options`` (``integrator, rtol, atol, h, t_max, impact, max_events,
-    wall_clock_budget``) replace the scenario's. The scenario's ``h_max``, fall criteria and ``strict_contacts`` are not
-    passed (``sweep`` uses its defaults). Returns ``sweep``'s dict of numpy columns."""
+    wall_clock_budget``) replace the scenario's. The scenario's ``h_max``, fall criteria and
+    ``strict_contacts`` are not passed (``sweep`` uses its defaults). Returns ``sweep``'s dict of numpy columns."""
     if not isinstance(scenario, Scenario):
         raise GaitValueError(f"scenario: expected a gaitdyn.Scenario, got {type(scenario).__name__}")
     unknown = sorted(set(options) - set(_SWEEP_OPTIONS))
