@@ -14,6 +14,7 @@
 //! Units are SI throughout (m, kg, s, N, N·m) and angles are radians.
 
 pub mod error;
+pub mod filter;
 pub mod hu;
 pub mod integrate;
 pub mod math;

@@ -16,6 +16,7 @@
 use crate::hu::cases::HuState;
 use crate::hu::raw::{Angles, Forces, RawModel, Torques};
 use crate::math::{Real, Vec2};
+use crate::{GaitError, Result};
 
 /// Moments and forces recovered by inverse dynamics.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,6 +65,51 @@ impl RawModel {
     /// ```
     pub fn inverse_single_support(&self, state: &HuState, theta_ddot: &Angles) -> InverseSolution {
         self.inverse_dynamics(state, theta_ddot, 0.0, Vec2::zeros())
+    }
+
+    /// Total ground force F_g1 + F_g8 = Σ m_i (ẍ_i + g ŷ) the motion needs (N): the sum of the
+    /// y and x rows of eq. (3) (every joint force cancels by Newton's third law).
+    pub fn total_ground_force(&self, state: &HuState, theta_ddot: &Angles, x_t_ddot: Real) -> Vec2 {
+        let x_ddot = self.cg_accelerations(&state.theta, &state.theta_dot, theta_ddot, x_t_ddot);
+        let mut total = Vec2::zeros();
+        for i in 0..8 {
+            let m = self.mass_diagonal()[2 * i];
+            total += m * Vec2::new(x_ddot[2 * i], x_ddot[2 * i + 1] + self.gravity());
+        }
+        total
+    }
+
+    /// The double-support heel force F_g8 when both contacts slide with friction ratios
+    /// `k_t`, `k_h` (eqs. (12), (13)): with T = F_g1 + F_g8 from [`Self::total_ground_force`],
+    ///
+    /// ```text
+    /// F_g1x = k_t F_g1y,  F_g8x = k_h F_g8y,  F_g1 + F_g8 = T
+    /// ⇒ F_g8y = (T_x − k_t T_y) / (k_h − k_t),  F_g8x = k_h F_g8y
+    /// ```
+    ///
+    /// # Errors
+    /// [`GaitError::InvalidArgument`] if k_h = k_t (the split is then undetermined) or a
+    /// ratio is not finite.
+    pub fn heel_force_from_friction(
+        &self,
+        state: &HuState,
+        theta_ddot: &Angles,
+        x_t_ddot: Real,
+        k_t: Real,
+        k_h: Real,
+    ) -> Result<Vec2> {
+        let denom = k_h - k_t;
+        if !(k_t.is_finite() && k_h.is_finite() && denom.abs() > 1e-12) {
+            return Err(GaitError::invalid_argument(
+                "friction",
+                format!(
+                    "toe and heel ratios must be finite and differ, got k_t = {k_t}, k_h = {k_h}"
+                ),
+            ));
+        }
+        let total = self.total_ground_force(state, theta_ddot, x_t_ddot);
+        let fy = (total.x - k_t * total.y) / denom;
+        Ok(Vec2::new(k_h * fy, fy))
     }
 
     /// Case (c), double support with both contacts fixed, given the heel force F_g8.
@@ -118,5 +164,47 @@ mod tests {
             }
         }
         eprintln!("inverse-dynamics round trip: worst relative τ error {worst:.2e}");
+    }
+
+    /// Both feet sliding with constant ratios: the friction split recovers the forward
+    /// solution's heel force, hence every moment (witness: the forward 11 × 11 solve, which
+    /// imposes the friction rows directly).
+    #[test]
+    fn friction_split_recovers_sliding_double_support() {
+        use crate::hu::friction::ConstantFriction;
+        let m = model();
+        let (kt, kh) = (ConstantFriction { k: 0.5 }, ConstantFriction { k: -0.4 });
+        let fr = ContactFriction {
+            toe: &kt,
+            heel: &kh,
+        };
+        let mut rng = Lcg::new(78);
+        let mut worst: Real = 0.0;
+        for _ in 0..50 {
+            let s = consistent_state(&m, ContactCase::DoubleSupportSliding, &mut rng);
+            let tau = Torques::from_fn(|_, _| rng.uniform(-80.0, 80.0));
+            let fwd = m
+                .forward_dynamics(ContactCase::DoubleSupportSliding, &s, &tau, fr)
+                .unwrap();
+            let f8 = m
+                .heel_force_from_friction(&s, &fwd.theta_ddot, fwd.x_t_ddot, kt.k, kh.k)
+                .unwrap();
+            let total = m.total_ground_force(&s, &fwd.theta_ddot, fwd.x_t_ddot);
+            assert!((total - fwd.toe_force() - fwd.heel_force()).amax() < 1e-9 * total.amax());
+            let inv = m.inverse_dynamics(&s, &fwd.theta_ddot, fwd.x_t_ddot, f8);
+            let rel = (inv.tau - tau).amax() / tau.amax();
+            worst = worst.max(rel);
+            assert!(rel < 1e-9, "{rel:e}");
+        }
+        eprintln!("friction split: worst relative τ error {worst:.2e}");
+        assert!(m
+            .heel_force_from_friction(
+                &consistent_state(&m, ContactCase::DoubleSupportSliding, &mut rng),
+                &crate::hu::raw::Angles::zeros(),
+                0.0,
+                0.3,
+                0.3
+            )
+            .is_err());
     }
 }

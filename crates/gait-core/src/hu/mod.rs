@@ -5,7 +5,8 @@
 //! * [`raw`]: the raw Newton–Euler model, eqs. (3)–(13).
 //! * [`friction`]: sliding-friction laws k(ẋ), eqs. (1)–(2).
 //! * [`cases`]: the five contact cases as control-system models, eqs. (22)–(36).
-//! * [`inverse`]: inverse dynamics (moments and forces from measured kinematics).
+//! * [`inverse`]: inverse dynamics (moments and forces from measured kinematics), and
+//!   [`kinematics_csv`]: the same from a CSV of sampled angles, smoothed and differentiated.
 //! * [`impact`]: the heel-strike impact map (impulsive raw model, eliminated the same way).
 //! * [`simulate`]: forward simulation with contact-case switching (events, impact, friction).
 //! * [`torque_table`]: τ(t) from samples, cubic Hermite.
@@ -20,6 +21,7 @@ pub mod cases;
 pub mod friction;
 pub mod impact;
 pub mod inverse;
+pub mod kinematics_csv;
 pub mod leg_inverse;
 pub mod raw;
 pub mod seven_segment;
