@@ -102,6 +102,17 @@ def main() -> None:
           "differences; the arrays are built on first access, so the last column is what a "
           "caller that reads them all pays)")
 
+    # The fixed cost of a call, without the noise of a 1 ms simulation: a 10 µs step.
+    tiny = {"t_max": 1e-5, "record_dt": 1.0}
+    n_tiny = 50 * args.runs
+    py = median_call(lambda: gaitdyn.simulate(sc, **tiny), n_tiny)
+    _core._time_simulate(sc, 1, **tiny)
+    rust = statistics.median(_core._time_simulate(sc, n_tiny, **tiny))
+    print(f"\n## fixed cost of one call (t_max = 10 µs, median of {n_tiny})\n")
+    print("| Python `gaitdyn.simulate` | Rust `simulate` (inside) | overhead |")
+    print("|---|---|---|")
+    print(f"| {py * 1e6:.1f} µs | {rust * 1e6:.1f} µs | {(py - rust) * 1e6:+.1f} µs |")
+
     rng = np.random.default_rng(20240611)
     pct = rng.uniform(-30.0, 30.0, args.variants)
     perts = [[f"left_ankle:phase1:{p:+.3f}%"] for p in pct]

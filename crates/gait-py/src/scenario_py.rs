@@ -15,6 +15,7 @@
 //! strict_contacts, max_events, wall_clock_budget`) replace the scenario's; the others keep the scenario's values (so
 //! `record_dt=None`, "record every step", differs from leaving `record_dt` out).
 
+use std::sync::OnceLock;
 use std::time::Instant;
 
 use gait_core::onyshko_winter::{self as ow, Phase};
@@ -52,6 +53,9 @@ const OPTION_KEYS: [&str; 11] = [
 #[derive(Clone)]
 pub(crate) struct PyScenario {
     pub(crate) inner: Scenario,
+    /// The model of `inner.params`, built on first use (a scenario is immutable; building
+    /// it is most of the per-call cost of `simulate` beyond the simulation itself).
+    model: OnceLock<ow::OnyshkoWinter>,
 }
 
 /// `(name, h, rtol, atol, h_max)` of an integrator choice, with the defaults of the others.
@@ -241,9 +245,35 @@ fn options_dict<'py>(py: Python<'py>, o: &SimOptions) -> PyResult<Bound<'py, PyD
 }
 
 impl PyScenario {
+    /// A scenario (not validated again).
+    pub(crate) fn new(inner: Scenario) -> Self {
+        Self {
+            inner,
+            model: OnceLock::new(),
+        }
+    }
+
     fn checked(py: Python<'_>, inner: Scenario) -> PyResult<Self> {
         inner.validate().into_py_result(py)?;
-        Ok(Self { inner })
+        Ok(Self::new(inner))
+    }
+
+    /// `inner`, which has this scenario's parameters, with the cached model kept.
+    fn same_body(&self, inner: Scenario) -> Self {
+        debug_assert!(inner.params == self.inner.params);
+        Self {
+            inner,
+            model: self.model.clone(),
+        }
+    }
+
+    /// The model of the scenario's parameters, cached.
+    pub(crate) fn model_of(&self, py: Python<'_>) -> PyResult<ow::OnyshkoWinter> {
+        if let Some(m) = self.model.get() {
+            return Ok(m.clone());
+        }
+        let m = self.inner.model().into_py_result(py)?;
+        Ok(self.model.get_or_init(|| m).clone())
     }
 
     /// Simulate with `model` (the scenario's own unless given) and option overrides.
@@ -256,7 +286,7 @@ impl PyScenario {
         let options = apply_options(py, &self.inner.options, kwargs)?;
         let model = match model {
             Some(m) => m,
-            None => self.inner.model().into_py_result(py)?,
+            None => self.model_of(py)?,
         };
         run_with(
             py,
@@ -274,20 +304,16 @@ impl PyScenario {
     /// `scenario` module). Table A1 body, DOPRI5 rtol 1e-8, recording every 1 ms.
     #[staticmethod]
     fn normal_walking(py: Python<'_>) -> PyResult<Self> {
-        guard(|| {
-            Ok(Self {
-                inner: Scenario::normal_walking().into_py_result(py)?,
-            })
-        })
+        guard(|| Ok(Self::new(Scenario::normal_walking().into_py_result(py)?)))
     }
 
     /// Load a scenario TOML file (`[params]`, `[initial]`, `[schedule]`, `[options]`).
     #[staticmethod]
     fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
         guard(|| {
-            Ok(Self {
-                inner: Scenario::from_toml_path(&path).into_py_result(py)?,
-            })
+            Ok(Self::new(
+                Scenario::from_toml_path(&path).into_py_result(py)?,
+            ))
         })
     }
 
@@ -295,9 +321,9 @@ impl PyScenario {
     #[staticmethod]
     fn from_toml(py: Python<'_>, text: &str) -> PyResult<Self> {
         guard(|| {
-            Ok(Self {
-                inner: Scenario::from_toml_str(text, "<string>").into_py_result(py)?,
-            })
+            Ok(Self::new(
+                Scenario::from_toml_str(text, "<string>").into_py_result(py)?,
+            ))
         })
     }
 
@@ -392,7 +418,7 @@ impl PyScenario {
     fn model(&self, py: Python<'_>) -> PyResult<PyOnyshkoWinter> {
         guard(|| {
             Ok(PyOnyshkoWinter {
-                inner: self.inner.model().into_py_result(py)?,
+                inner: self.model_of(py)?,
             })
         })
     }
@@ -413,17 +439,13 @@ impl PyScenario {
                 .clone()
                 .perturbed(list)
                 .into_py_result(py)?;
-            Ok(Self {
-                inner: self.inner.with_schedule(sched),
-            })
+            Ok(self.same_body(self.inner.with_schedule(sched)))
         })
     }
 
     /// A new scenario with another schedule.
     fn with_schedule(&self, schedule: &PyMomentSchedule) -> Self {
-        Self {
-            inner: self.inner.with_schedule(schedule.inner.clone()),
-        }
+        self.same_body(self.inner.with_schedule(schedule.inner.clone()))
     }
 
     /// A new scenario with Table A1 overrides (`{"m_h": 60.0}`) on top of its parameters.
@@ -450,7 +472,7 @@ impl PyScenario {
         guard(|| {
             let mut inner = self.inner.clone();
             inner.options = apply_options(py, &self.inner.options, options)?;
-            Ok(Self { inner })
+            Ok(self.same_body(inner))
         })
     }
 
@@ -535,7 +557,7 @@ pub(crate) fn _time_simulate(
 ) -> PyResult<Vec<f64>> {
     guard(|| {
         let options = apply_options(py, &scenario.inner.options, options)?;
-        let model = scenario.inner.model().into_py_result(py)?;
+        let model = scenario.model_of(py)?;
         let s = &scenario.inner;
         py.detach(|| {
             (0..repeats)
