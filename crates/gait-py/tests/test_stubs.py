@@ -55,33 +55,54 @@ def test_class_members_match_stub():
         assert _names(node.body) == runtime, name
 
 
+def _stub_shape(node):
+    """(positional names, keyword-only names, **kwargs name) of a stub function."""
+    args = [a.arg for a in node.args.posonlyargs + node.args.args]
+    if args and args[0] in ("self", "cls"):
+        args = args[1:]
+    kwonly = [a.arg for a in node.args.kwonlyargs]
+    return args, kwonly, node.args.kwarg.arg if node.args.kwarg else None
+
+
+def _runtime_shape(obj):
+    params = [p for p in inspect.signature(obj).parameters.values() if p.name != "self"]
+    args = [p.name for p in params if p.kind not in (p.KEYWORD_ONLY, p.VAR_KEYWORD)]
+    kwonly = [p.name for p in params if p.kind == p.KEYWORD_ONLY]
+    kwargs = next((p.name for p in params if p.kind == p.VAR_KEYWORD), None)
+    return args, kwonly, kwargs
+
+
 def test_stub_signatures_match_runtime():
-    """Parameter names and kinds (positional / keyword-only) of every method agree."""
-    stub_cls = next(
-        n for n in _stub_tree().body if isinstance(n, ast.ClassDef) and n.name == "OnyshkoWinter"
-    )
-    for node in stub_cls.body:
-        if not isinstance(node, ast.FunctionDef) or node.name.startswith("_"):
+    """Parameter names and kinds (positional / keyword-only) of every public method and
+    function agree between the stub and the module."""
+    checked = 0
+    for top in _stub_tree().body:
+        if isinstance(top, ast.FunctionDef) and _public(top.name):
+            assert _stub_shape(top) == _runtime_shape(getattr(_core, top.name)), top.name
+            checked += 1
+        if not (isinstance(top, ast.ClassDef) and _public(top.name)):
             continue
-        if any(isinstance(d, ast.Name) and d.id == "property" for d in node.decorator_list):
-            continue
-        stub_args = [a.arg for a in node.args.posonlyargs + node.args.args]
-        if stub_args and stub_args[0] == "self":
-            stub_args = stub_args[1:]
-        stub_kwonly = [a.arg for a in node.args.kwonlyargs]
-        stub_kwargs = node.args.kwarg.arg if node.args.kwarg else None
-        sig = inspect.signature(getattr(gaitdyn.OnyshkoWinter, node.name))
-        params = [p for p in sig.parameters.values() if p.name != "self"]
-        runtime_args = [
-            p.name for p in params if p.kind not in (p.KEYWORD_ONLY, p.VAR_KEYWORD)
-        ]
-        runtime_kwonly = [p.name for p in params if p.kind == p.KEYWORD_ONLY]
-        runtime_kwargs = next((p.name for p in params if p.kind == p.VAR_KEYWORD), None)
-        assert (stub_args, stub_kwonly, stub_kwargs) == (
-            runtime_args,
-            runtime_kwonly,
-            runtime_kwargs,
-        ), node.name
+        cls = getattr(_core, top.name)
+        for node in top.body:
+            if not isinstance(node, ast.FunctionDef) or node.name.startswith("_"):
+                continue
+            if any(isinstance(d, ast.Name) and d.id == "property" for d in node.decorator_list):
+                continue
+            assert _stub_shape(node) == _runtime_shape(getattr(cls, node.name)), (
+                f"{top.name}.{node.name}"
+            )
+            checked += 1
+    assert checked > 40
+
+
+def test_constructor_signatures_match_runtime():
+    """``__new__`` of the classes with keyword constructors."""
+    for name in ("OnyshkoWinter", "HuLinAbelAllaire"):
+        node = next(
+            n for n in _stub_tree().body if isinstance(n, ast.ClassDef) and n.name == name
+        )
+        new = next(n for n in node.body if isinstance(n, ast.FunctionDef) and n.name == "__new__")
+        assert _stub_shape(new) == _runtime_shape(getattr(_core, name)), name
 
 
 def test_package_reexports_everything_public():
