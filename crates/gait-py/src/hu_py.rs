@@ -260,12 +260,6 @@ fn angles(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Angles> {
     convert::vector::<8>(obj, name)
 }
 
-/// A point or force (2,).
-fn vec2(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec2> {
-    let v = convert::vector::<2>(obj, name)?;
-    Ok(Vec2::new(v[0], v[1]))
-}
-
 fn array<'py>(py: Python<'py>, values: &[f64]) -> Bound<'py, PyArray1<f64>> {
     convert::array1(py, values)
 }
@@ -547,6 +541,10 @@ impl PyHu {
     /// `case`. A dict with `tau` (8,) N·m in `TORQUES` order, `forces` (18,) N, `toe_force`
     /// and `heel_force` (2,) N.
     ///
+    /// Measured kinematics: give `theta`, `omega`, `alpha` as (n, 8) arrays (and `x_t`,
+    /// `x_t_dot`, `x_t_ddot` as (n,), `heel_force` as (n, 2), or single values for all
+    /// frames); the results are then (n, 8), (n, 18) and (n, 2).
+    ///
     /// `x_t_ddot` (m/s²) is the toe's acceleration where it slides (it must be 0 or left out
     /// where the toe is fixed). In double support 8 moments drive fewer degrees of freedom,
     /// so the ground force on the swing heel `heel_force` (2,) N — measured, or from
@@ -571,27 +569,27 @@ impl PyHu {
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             let case = contact_case(case)?;
-            let state = self.state(theta, omega, x_t, x_t_dot, case)?;
-            let theta_ddot = angles(alpha, "alpha")?;
-            let x_t_ddot = match x_t_ddot.filter(|o| !o.is_none()) {
-                None => 0.0,
-                Some(o) => {
-                    let v = finite(o, "x_t_ddot")?;
-                    if case.toe() == ToeContact::Fixed && v != 0.0 {
-                        return Err(value_error(
-                            py,
-                            "x_t_ddot",
-                            format!(
-                                "must be 0 (or left out) with the toe fixed in case {:?}, got {v}",
-                                case_name(case)
-                            ),
-                        ));
-                    }
-                    v
+            let mut inputs = Frames::default();
+            let theta = inputs.add::<8>(theta, "theta")?;
+            let omega = inputs.add::<8>(omega, "omega")?;
+            let alpha = inputs.add::<8>(alpha, "alpha")?;
+            let x_t = inputs.add_or::<1>(x_t, "x_t", [0.0])?;
+            let x_t_dot = inputs.add_or::<1>(x_t_dot, "x_t_dot", [0.0])?;
+            let x_t_ddot = inputs.add_or::<1>(x_t_ddot, "x_t_ddot", [0.0])?;
+            if case.toe() == ToeContact::Fixed {
+                if let Some(v) = x_t_ddot.iter().map(|r| r[0]).find(|v| *v != 0.0) {
+                    return Err(value_error(
+                        py,
+                        "x_t_ddot",
+                        format!(
+                            "must be 0 (or left out) with the toe fixed in case {:?}, got {v}",
+                            case_name(case)
+                        ),
+                    ));
                 }
-            };
+            }
             let heel = match (heel_force.filter(|o| !o.is_none()), case.heel()) {
-                (None, HeelContact::Free) => Vec2::zeros(),
+                (None, HeelContact::Free) => vec![[0.0, 0.0]],
                 (Some(_), HeelContact::Free) => {
                     return Err(value_error(
                         py,
@@ -609,22 +607,64 @@ impl PyHu {
                         "heel_force",
                         format!(
                             "required in double support (case {:?}): the ground force on the \
-                             swing heel (N, shape (2,)), e.g. from a force plate or \
+                             swing heel (N, shape (2,) or (n, 2)), e.g. from a force plate or \
                              forward_dynamics()[\"heel_force\"]",
                             case_name(case)
                         ),
                     ))
                 }
-                (Some(o), _) => vec2(o, "heel_force")?,
+                (Some(o), _) => inputs.add::<2>(o, "heel_force")?,
             };
-            let inv = self
-                .model
-                .inverse_dynamics(&state, &theta_ddot, x_t_ddot, heel);
+            let n = inputs.n();
+            let pick = |rows: &[[f64; 8]], i: usize| {
+                Angles::from_column_slice(&rows[if rows.len() == 1 { 0 } else { i }])
+            };
+            let one = |rows: &[[f64; 1]], i: usize| rows[if rows.len() == 1 { 0 } else { i }][0];
+            let solutions: Vec<_> = (0..n)
+                .map(|i| {
+                    let state = HuState {
+                        theta: pick(&theta, i),
+                        theta_dot: pick(&omega, i),
+                        x_t: one(&x_t, i),
+                        x_t_dot: if case.toe() == ToeContact::Fixed {
+                            0.0
+                        } else {
+                            one(&x_t_dot, i)
+                        },
+                    };
+                    let h = heel[if heel.len() == 1 { 0 } else { i }];
+                    self.model.inverse_dynamics(
+                        &state,
+                        &pick(&alpha, i),
+                        one(&x_t_ddot, i),
+                        Vec2::new(h[0], h[1]),
+                    )
+                })
+                .collect();
+            let table = |from: usize, to: usize, tau: bool| -> PyResult<Bound<'py, PyAny>> {
+                let get = |i: usize, j: usize| {
+                    if tau {
+                        solutions[i].tau[j]
+                    } else {
+                        solutions[i].forces[j]
+                    }
+                };
+                if inputs.batch {
+                    Ok(
+                        Array2::from_shape_fn((n, to - from), |(i, j)| get(i, from + j))
+                            .into_pyarray(py)
+                            .into_any(),
+                    )
+                } else {
+                    let row: Vec<f64> = (from..to).map(|j| get(0, j)).collect();
+                    Ok(array(py, &row).into_any())
+                }
+            };
             let d = PyDict::new(py);
-            d.set_item("tau", array(py, inv.tau.as_slice()))?;
-            d.set_item("forces", array(py, inv.forces.as_slice()))?;
-            d.set_item("toe_force", array(py, &inv.forces.as_slice()[0..2]))?;
-            d.set_item("heel_force", array(py, &inv.forces.as_slice()[16..18]))?;
+            d.set_item("tau", table(0, 8, true)?)?;
+            d.set_item("forces", table(0, 18, false)?)?;
+            d.set_item("toe_force", table(0, 2, false)?)?;
+            d.set_item("heel_force", table(16, 18, false)?)?;
             Ok(d)
         })
     }
@@ -855,6 +895,113 @@ impl PyHu {
         self.model
             .forward_dynamics(case, &state, &tau, fr)
             .into_py_result(py)
+    }
+}
+
+/// Inputs given for one frame or for n frames: collects the frame count and checks that
+/// every per-frame input has the same.
+#[derive(Default)]
+struct Frames {
+    n: Option<(usize, String)>,
+    batch: bool,
+}
+
+impl Frames {
+    /// An input of `C` values per frame: shape (C,) for one frame, (n, C) for n (for `C` =
+    /// 1: a number, or shape (n,)); finite.
+    fn add<const C: usize>(
+        &mut self,
+        obj: &Bound<'_, PyAny>,
+        name: &str,
+    ) -> PyResult<Vec<[f64; C]>> {
+        let py = obj.py();
+        let expected = if C == 1 {
+            "a number or an array of shape (n,)".to_owned()
+        } else {
+            format!("an array of shape ({C},) or (n, {C})")
+        };
+        if obj.is_none() {
+            return Err(value_error(
+                py,
+                name,
+                format!("expected {expected}, got NoneType"),
+            ));
+        }
+        let array = convert::float_array(obj, name, &expected)?;
+        let shape = array.shape().to_vec();
+        let view = array.readonly();
+        let flat: Vec<f64> = view.as_array().iter().copied().collect();
+        let (rows, batch): (Vec<[f64; C]>, bool) = match shape.as_slice() {
+            [] if C == 1 => (vec![std::array::from_fn(|_| flat[0])], false),
+            [c] if C > 1 && *c == C => (vec![std::array::from_fn(|j| flat[j])], false),
+            [_] if C == 1 => (
+                flat.iter().map(|&v| std::array::from_fn(|_| v)).collect(),
+                true,
+            ),
+            [_, c] if C > 1 && *c == C => (
+                flat.chunks(C)
+                    .map(|r| std::array::from_fn(|j| r[j]))
+                    .collect(),
+                true,
+            ),
+            _ => {
+                return Err(value_error(
+                    py,
+                    name,
+                    format!(
+                        "expected {expected}, got shape {}",
+                        convert::shape_str(&shape)
+                    ),
+                ))
+            }
+        };
+        for (i, r) in rows.iter().enumerate() {
+            if let Some(v) = r.iter().find(|v| !v.is_finite()) {
+                let at = if batch {
+                    format!(" in frame {i}")
+                } else {
+                    String::new()
+                };
+                return Err(value_error(
+                    py,
+                    name,
+                    format!("must be finite, got {v}{at}"),
+                ));
+            }
+        }
+        if batch {
+            self.batch = true;
+            match &self.n {
+                None => self.n = Some((rows.len(), name.to_owned())),
+                Some((m, first)) if *m != rows.len() => {
+                    return Err(value_error(
+                        py,
+                        name,
+                        format!("{} frames, but {first} has {m}", rows.len()),
+                    ))
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(rows)
+    }
+
+    /// As [`Self::add`], `default` for one frame when `obj` is missing or None.
+    fn add_or<const C: usize>(
+        &mut self,
+        obj: Option<&Bound<'_, PyAny>>,
+        name: &str,
+        default: [f64; C],
+    ) -> PyResult<Vec<[f64; C]>> {
+        match obj.filter(|o| !o.is_none()) {
+            None => Ok(vec![default]),
+            Some(o) => self.add::<C>(o, name),
+        }
+    }
+
+    /// The frame count (1 without a frame axis).
+    fn n(&self) -> usize {
+        self.n.as_ref().map_or(1, |(n, _)| *n)
     }
 }
 

@@ -357,7 +357,7 @@ def test_bad_body_segment_names_the_field(hu):
         ),
         (
             lambda h: h.inverse_dynamics(CASES[0], THETA, OMEGA, np.zeros(7)),
-            "alpha: expected shape (8,)",
+            "alpha: expected an array of shape (8,) or (n, 8), got shape (7,)",
         ),
         (lambda h: h.simulate(CASES[0], THETA, OMEGA, t_end=0.0), "t_end: must be > t0"),
         (lambda h: h.simulate(CASES[0], THETA, OMEGA, t_end=0.1, rtol=0.0), "rtol: must be > 0"),
@@ -424,3 +424,36 @@ def test_leg_inverse_bad_inputs():
         gaitdyn.leg_inverse_dynamics(**kw, gravity=-1.0)
     with pytest.raises(TypeError):
         gaitdyn.leg_inverse_dynamics(**{k: v for k, v in kw.items() if k != "hip"})
+
+
+def test_inverse_dynamics_of_a_trajectory_matches_frame_by_frame(hu):
+    """(n, 8) kinematics give (n, 8) moments equal to the per-frame calls; the frames of a
+    forward simulation give back its constant τ (Hu et al. Sect. V, on measured data)."""
+    run = hu.simulate(CASES[0], THETA, OMEGA, t_end=0.04, tau=TAU)
+    n = run.pieces[0]["samples"]  # the first piece, toe fixed
+    assert n > 10 and set(run.case[:n]) == {CASES[0]}
+    theta, omega, x_t = run.theta[:n], run.omega[:n], run.x_t[:n]
+    alpha = np.array([hu.accelerations(CASES[0], q, w, TAU) for q, w in zip(theta, omega)])
+    inv = hu.inverse_dynamics(CASES[0], theta, omega, alpha, x_t=x_t)
+    assert inv["tau"].shape == (n, 8) and inv["forces"].shape == (n, 18)
+    assert inv["toe_force"].shape == (n, 2) and inv["heel_force"].shape == (n, 2)
+    assert np.abs(inv["tau"] - TAU).max() <= 1e-9 * np.abs(TAU).max()
+    k = n // 2
+    one = hu.inverse_dynamics(CASES[0], theta[k], omega[k], alpha[k], x_t=x_t[k])
+    assert np.array_equal(one["tau"], inv["tau"][k])
+    assert np.array_equal(one["forces"], inv["forces"][k])
+    # Double support: a heel force per frame, or one for all.
+    theta = double_support_theta(hu)
+    thetas = np.vstack([theta, theta])
+    fwd = hu.forward_dynamics(CASES[2], theta, np.zeros(8), TAU)
+    both = hu.inverse_dynamics(
+        CASES[2], thetas, np.zeros((2, 8)), np.vstack([fwd["theta_ddot"]] * 2),
+        heel_force=fwd["heel_force"],
+    )
+    assert np.abs(both["tau"] - TAU).max() <= 1e-9 * np.abs(TAU).max()
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^omega: 3 frames, but theta has 2"):
+        hu.inverse_dynamics(CASES[2], thetas, np.zeros((3, 8)), np.zeros(8), heel_force=[0, 1])
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^heel_force: expected an array of shape"):
+        hu.inverse_dynamics(CASES[2], theta, np.zeros(8), np.zeros(8), heel_force=[0, 1, 2])
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^x_t: must be finite, got NaN in frame 1"):
+        hu.inverse_dynamics(CASES[0], thetas, np.zeros((2, 8)), np.zeros(8), x_t=[0, math.nan])

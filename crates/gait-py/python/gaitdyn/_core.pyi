@@ -417,10 +417,10 @@ class _HuForward(TypedDict):
     cg_accelerations: _FloatArray  # (16,) m/s²
 
 class _HuInverse(TypedDict):
-    tau: _FloatArray  # (8,) N·m, TORQUES order
-    forces: _FloatArray  # (18,) N
-    toe_force: _FloatArray  # (2,) N
-    heel_force: _FloatArray  # (2,) N
+    tau: _FloatArray  # (8,) or (n, 8) N·m, TORQUES order
+    forces: _FloatArray  # (18,) or (n, 18) N
+    toe_force: _FloatArray  # (2,) or (n, 2) N
+    heel_force: _FloatArray  # (2,) or (n, 2) N
 
 class _HuEnergy(TypedDict):
     kinetic: float
@@ -511,12 +511,13 @@ class HuLinAbelAllaire:
         omega: _ArrayLike,
         alpha: _ArrayLike,
         *,
-        x_t: float | None = None,
-        x_t_dot: float | None = None,
-        x_t_ddot: float | None = None,
+        x_t: _ArrayLike | None = None,
+        x_t_dot: _ArrayLike | None = None,
+        x_t_ddot: _ArrayLike | None = None,
         heel_force: _ArrayLike | None = None,
     ) -> _HuInverse:
-        """τ and F for θ̈ = ``alpha``; ``heel_force`` (2,) N is required in double support."""
+        """τ and F for θ̈ = ``alpha``; ``heel_force`` (2,) N is required in double support.
+        (n, 8) kinematics (x_t… (n,), heel_force (n, 2)) give (n, 8), (n, 18), (n, 2)."""
     def energy(
         self,
         theta: _ArrayLike,
