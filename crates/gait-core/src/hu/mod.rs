@@ -15,6 +15,7 @@
 //!   geometry, toe joint locked: cross-check (a).
 //! * [`leg_inverse`]: Winter's bottom-up inverse dynamics of one measured leg (foot, shank,
 //!   thigh from the ground reaction), and [`winter_trial`]: Winter's Appendix A data for it.
+//! * [`winter_stride`]: whole-body inverse dynamics and ground reactions over Winter's stride.
 
 pub mod body;
 pub mod cases;
@@ -30,6 +31,7 @@ pub mod simulate;
 mod test_support;
 pub mod torque_table;
 pub mod validation;
+pub mod winter_stride;
 pub mod winter_trial;
 
 pub use body::{Anthropometry, BodyParams, FootSplit, LocalPoint, SegmentParams};

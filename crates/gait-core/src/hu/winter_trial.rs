@@ -38,14 +38,14 @@ pub struct WinterFrame {
 }
 
 /// One CSV table: header names and rows of numbers (empty cells are NaN).
-struct Table {
-    file: &'static str,
+pub(crate) struct Table {
+    pub(crate) file: &'static str,
     headers: Vec<String>,
-    rows: Vec<Vec<Real>>,
+    pub(crate) rows: Vec<Vec<Real>>,
 }
 
 impl Table {
-    fn parse(file: &'static str, text: &str) -> Result<Self> {
+    pub(crate) fn parse(file: &'static str, text: &str) -> Result<Self> {
         let parse_err = |line: usize, column: String, reason: String| GaitError::Parse {
             file: file.into(),
             line,
@@ -61,6 +61,8 @@ impl Table {
             .iter()
             .map(str::to_string)
             .collect();
+        // Tables A.2–A.7 start with the event label (TOR, HCR or empty); A.1 does not.
+        let label_column = headers.first().is_some_and(|h| h == "event");
         let mut rows = Vec::new();
         for (i, rec) in rdr.records().enumerate() {
             let rec = rec.map_err(|e| parse_err(i + 2, String::new(), e.to_string()))?;
@@ -68,8 +70,7 @@ impl Table {
                 .iter()
                 .enumerate()
                 .map(|(j, cell)| {
-                    if cell.is_empty() || j == 0 {
-                        // Column 0 is the event label (TOR, HCR or empty).
+                    if cell.is_empty() || (j == 0 && label_column) {
                         Ok(Real::NAN)
                     } else {
                         cell.parse::<Real>().map_err(|e| {
@@ -91,7 +92,7 @@ impl Table {
         })
     }
 
-    fn column(&self, name: &str) -> Result<usize> {
+    pub(crate) fn column(&self, name: &str) -> Result<usize> {
         self.headers
             .iter()
             .position(|h| h == name)
@@ -104,7 +105,7 @@ impl Table {
     }
 
     /// Value of column `name` in the row of frame `frame`.
-    fn get(&self, frame_row: usize, name: &str) -> Result<Real> {
+    pub(crate) fn get(&self, frame_row: usize, name: &str) -> Result<Real> {
         let j = self.column(name)?;
         let v = self
             .rows
