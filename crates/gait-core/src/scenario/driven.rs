@@ -95,6 +95,11 @@ impl Reference {
         }
     }
 
+    /// Winter's flat-foot angle (rad): the foot angle with the sole on the floor.
+    pub fn flat(&self) -> f64 {
+        self.flat
+    }
+
     /// `(θ, dθ/df, d²θ/df²)` of segment `s` (0 foot, 1 leg, 2 thigh, 3 ½HAT) at frame `f`.
     pub fn eval(&self, s: usize, f: f64) -> (f64, f64, f64) {
         let c = &self.coef[s];

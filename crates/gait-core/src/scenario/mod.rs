@@ -2,18 +2,20 @@
 //!
 //! [`Scenario::normal_walking`] is the embedded normal-walking step of Onyshko & Winter (1980)
 //! built from Winter's gait-lab data (Appendix A of *Biomechanics and Motor Control of Human
-//! Movement*; see [`winter`]) as phase-indexed histories ([`phased`]: a
-//! [`MomentSchedule::PerPhase`] with phase-relative time) tuned by CMA-ES ([`cma`]).
-//! **Status:** open loop, at rtol 1e-6 … 1e-10, the shipped step completes LTO 9.0 % →
-//! RFF 13.3 % → RHO 57.7 % → LHS 103.1 % of 0.55 s (LHS at 0.5673 s), but only formally:
-//! the posture at LHS is collapsed (hip below 0.7 m, left thigh and foot rotated through a
-//! full turn, mirrored-state RMS mismatch 304°, 962°/s). The files live in the workspace's `data/normal_walking/`:
+//! Movement*; see [`winter`]) in three stages ([`pipeline`]): Winter's initial state and
+//! moments; a closed-loop step (the moments plus PD tracking of Winter's kinematics,
+//! [`tracking`]) tuned by CMA-ES ([`cma`], [`phased`]); and the moments that step applied,
+//! played back **open loop** as phase-indexed histories (a [`MomentSchedule::PerPhase`] of
+//! cubic splines with phase-relative time) and polished. The shipped step has no feedback:
+//! like the paper's, it is driven by moment histories alone. The files live in the
+//! workspace's `data/normal_walking/`:
 //!
 //! | file | what |
 //! |---|---|
 //! | `moments_raw.csv` | Winter's A.5 moments over one step, right side frames 28 → 62.5, left side shifted by half a stride, × (79.9/56.7)·(L_model/L_winter); percent of step |
 //! | `initial_state.toml` | Winter's A.3 angles/velocities at right heel contact, made consistent with double support |
-//! | `moments_phased.csv`, `initial_state_tuned.toml` | the tuned result (`phase,t_s,…`: time since the phase began), embedded at compile time (`include_str!`) |
+//! | `moments_phased.csv`, `initial_state_tuned.toml` | the result (`phase,t_s,…`: time since the phase began, every 0.5 ms), embedded at compile time (`include_str!`) |
+//! | `tuning.json` | settings, cost breakdowns and optimiser variables of both tuned stages (embedded: a test rebuilds the two files above from the Winter tables and these variables) |
 //!
 //! `cargo run --release --example tune_normal_walking` regenerates all four from the Winter
 //! tables (deterministic); `cargo run --release --example walk -- OUT_DIR` simulates it.
@@ -29,7 +31,9 @@
 pub mod cma;
 pub mod driven;
 pub mod phased;
+pub mod pipeline;
 pub mod svg;
+pub mod tracking;
 pub mod winter;
 
 #[cfg(test)]
@@ -61,6 +65,11 @@ pub const NORMAL_WALKING_MOMENTS_CSV: &str =
 /// The tuned initial state, embedded.
 pub const NORMAL_WALKING_INITIAL_TOML: &str =
     include_str!("../../../../data/normal_walking/initial_state_tuned.toml");
+
+/// The settings and optimiser variables of the shipped tuning ([`pipeline::ShippedTuning`]),
+/// embedded.
+pub const NORMAL_WALKING_TUNING_JSON: &str =
+    include_str!("../../../../data/normal_walking/tuning.json");
 
 /// A simulation set-up: body, initial state, moments, options.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -141,7 +150,7 @@ impl Scenario {
         Ok(Self {
             params: Params::table_a1(),
             initial: init.initial,
-            schedule: phased::schedule_of(&tables)?,
+            schedule: pipeline::shipped_schedule(&tables)?,
             options: default_options(),
         })
     }

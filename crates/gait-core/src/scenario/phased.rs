@@ -39,25 +39,25 @@
 //!   posture term (hip height, HAT tilt, knee range) on a 5 ms grid. Tried: it did not find a
 //!   completing step within the same budget.
 //!
-//! **Result with the default config** (`cargo run --release --example tune_normal_walking`,
-//! ≈ 1.5 min, 43 203 simulations): under the tuning limits the best step falls (hip < 0.7 m)
-//! just before LHS; with the ordinary limits it completes at rtol 1e-6, 1e-8 and 1e-10:
-//! LTO 0.0496 s, RFF 0.0734 s, RHO 0.3172 s, LHS 0.5673 s (9.0, 13.3, 57.7, 103.1 % of
-//! 0.55 s), but in a collapsed posture (hip below 0.7 m at LHS, the left thigh and foot
-//! through a full turn, mirrored-state RMS mismatch 304° / 962°/s): a formal step only.
+//! **Used twice for the shipped default** ([`super::pipeline`]): in closed loop (Winter's
+//! moments plus PD tracking, [`PhasedProblem::feedback`]) and to polish the open-loop
+//! playback of the moments that step applied. Tuned open loop from Winter's moments alone
+//! (the first version of the default, 43 203 simulations) the best step found completed
+//! only formally, in a collapsed posture with the left leg through a full turn.
 //!
 //! Timing and state sums enter as `L ln(1 + r/L)` (L = `compress`).
 
 use serde::Serialize;
 
 use super::cma::{minimize, CmaOptions};
+use super::tracking::WinterTracking;
 use super::STEP_EVENTS;
 use crate::error::{GaitError, Result};
 use crate::onyshko_winter::{OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::{Interpolation, MomentSchedule, MomentTable, TimeBase};
 use crate::simulate::{
-    make_consistent, simulate, InitialState, IntegratorChoice, Recording, SimOptions, Status,
-    Summary,
+    make_consistent, simulate_with_feedback, InitialState, IntegratorChoice, MomentFeedback,
+    Recording, SimOptions, Status, Summary,
 };
 
 /// One phase's history: `(seconds since the phase began, moments)`.
@@ -72,8 +72,8 @@ pub struct PhasedConfig {
     pub targets_percent: [f64; 4],
     /// σ of the timing terms (% of T).
     pub sigma_percent: f64,
-    /// Offset knots per joint in each phase (1: a constant; n ≥ 2: piecewise linear over the
-    /// phase's nominal duration, n equally spaced knots, held after).
+    /// Offset knots per joint in each phase (0: no offset; 1: a constant; n ≥ 2: piecewise
+    /// linear over the phase's nominal duration, n equally spaced knots, held after).
     pub knots: [usize; 4],
     /// N·m per optimiser unit.
     pub moment_unit: f64,
@@ -127,6 +127,9 @@ pub struct PhasedConfig {
     pub robust_rtols: Vec<f64>,
     /// CMA-ES settings, one entry per run (each run starts from the previous best).
     pub runs: Vec<CmaOptions>,
+    /// Interpolation of the phase histories (linear for Winter's 16 ms frames; a cubic
+    /// spline for densely sampled histories such as [`super::tracking`]'s).
+    pub interpolation: Interpolation,
     /// Simulation options used while tuning.
     #[serde(skip)]
     pub options: SimOptions,
@@ -189,6 +192,7 @@ impl Default for PhasedConfig {
                     seed: 2,
                 },
             ],
+            interpolation: Interpolation::Linear,
             options,
         }
     }
@@ -231,11 +235,20 @@ pub fn base_tables(
 /// A phase-relative [`MomentSchedule::PerPhase`] of four `(s since phase start, moments)`
 /// histories (linear interpolation, end values held).
 pub fn schedule_of(tables: &[PhaseRows; 4]) -> Result<MomentSchedule> {
+    schedule_with(tables, Interpolation::Linear)
+}
+
+/// [`schedule_of`] with another interpolation (a [`Interpolation::CubicSpline`] needs ≥ 4 rows
+/// per phase).
+pub fn schedule_with(
+    tables: &[PhaseRows; 4],
+    interpolation: Interpolation,
+) -> Result<MomentSchedule> {
     let mut phases = Vec::with_capacity(4);
     for rows in tables {
         phases.push(MomentSchedule::Table(MomentTable::new(
             TimeBase::Seconds,
-            Interpolation::Linear,
+            interpolation,
             rows.iter().map(|r| r.0).collect(),
             rows.iter().map(|r| r.1).collect(),
         )?));
@@ -247,14 +260,15 @@ pub fn schedule_of(tables: &[PhaseRows; 4]) -> Result<MomentSchedule> {
 }
 
 /// CSV of four phase histories: `phase,t_s,M_ra_Nm,…,M_la_Nm`, phase 1…4, `t_s` the time since
-/// the phase began.
+/// the phase began. Numbers are written in full (shortest round-trip form): the open-loop
+/// step amplifies differences of 1e-6 in its inputs to milliseconds at LHS.
 pub fn phased_csv(tables: &[PhaseRows; 4]) -> String {
     let mut out = String::from("phase,t_s,M_ra_Nm,M_rk_Nm,M_rh_Nm,M_lh_Nm,M_lk_Nm,M_la_Nm\n");
     for (k, rows) in tables.iter().enumerate() {
         for (t, m) in rows {
-            out.push_str(&format!("{},{t:.6}", k + 1));
+            out.push_str(&format!("{},{t}", k + 1));
             for v in m {
-                out.push_str(&format!(",{v:.6}"));
+                out.push_str(&format!(",{v}"));
             }
             out.push('\n');
         }
@@ -330,6 +344,9 @@ pub struct PhasedProblem {
     /// Optional reference kinematics `[φ_R, θ2…θ6, φ_L]` every `config.track_dt` s from 0
     /// (see [`super::winter::reference_trajectory`]); adds the tracking term.
     pub reference: Option<Vec<[f64; 7]>>,
+    /// Optional closed loop: PD tracking of Winter's walk added to the tuned moments
+    /// ([`super::tracking`]); `None` (open loop) for the shipped histories.
+    pub feedback: Option<WinterTracking>,
 }
 
 impl PhasedProblem {
@@ -379,8 +396,10 @@ impl PhasedProblem {
                 (x[first[k] + j * nk + i] * c.moment_unit).clamp(-c.max_offset, c.max_offset)
             };
             let off = |j: usize, t: f64| -> f64 {
-                if nk == 1 {
-                    return val(j, 0);
+                match nk {
+                    0 => return 0.0,
+                    1 => return val(j, 0),
+                    _ => {}
                 }
                 let u = (t / dur * (nk - 1) as f64).clamp(0.0, (nk - 1) as f64);
                 let i = (u.floor() as usize).min(nk - 2);
@@ -409,6 +428,11 @@ impl PhasedProblem {
         })
     }
 
+    /// The corrected histories for variables `x` as a schedule.
+    pub fn schedule(&self, x: &[f64]) -> Result<MomentSchedule> {
+        schedule_with(&self.tables(x), self.config.interpolation)
+    }
+
     /// The corrected, consistent initial state.
     pub fn initial_state(&self, x: &[f64]) -> Result<InitialState> {
         let c = &self.config;
@@ -430,9 +454,14 @@ impl PhasedProblem {
         })
     }
 
+    /// The feedback as the simulator takes it.
+    fn feedback(&self) -> Option<&dyn MomentFeedback> {
+        self.feedback.as_ref().map(|f| f as &dyn MomentFeedback)
+    }
+
     /// Simulate and score `x`.
     pub fn evaluate(&self, x: &[f64]) -> Result<PhasedEvaluation> {
-        let schedule = schedule_of(&self.tables(x))?;
+        let schedule = self.schedule(x)?;
         let initial = self.initial_state(x)?;
         let mut o = self.config.options;
         o.fall.min_hip_height += self.config.hip_margin;
@@ -442,7 +471,7 @@ impl PhasedProblem {
                 dt: self.config.track_dt,
             };
         }
-        let r = simulate(&self.model, &schedule, &initial, &o)?;
+        let r = simulate_with_feedback(&self.model, &schedule, self.feedback(), &initial, &o)?;
         let track = self.tracking(&r.trajectory);
         let mut e = self.score(x, &initial, r.summary);
         e.track = track;
@@ -457,8 +486,9 @@ impl PhasedProblem {
                 };
                 o.fall = self.config.options.fall;
                 o.recording = Recording::None;
-                let ok = simulate(&self.model, &schedule, &initial, &o)
-                    .is_ok_and(|r| r.summary.status == Status::Completed);
+                let ok =
+                    simulate_with_feedback(&self.model, &schedule, self.feedback(), &initial, &o)
+                        .is_ok_and(|r| r.summary.status == Status::Completed);
                 if !ok {
                     e.robust += self.config.w_missing;
                 }

@@ -45,7 +45,7 @@ fn default_completes_a_step_with_all_events_in_order() {
 }
 
 #[test]
-#[ignore = "does not hold for the shipped default: +20 % M_la in Phase 1 falls (hip low) at 0.605 s after LTO, RFF, RHO, later than the default LHS at 0.567 s"]
+#[ignore = "does not hold for the shipped default: +20 % M_la in Phase 1 falls (hip low) at 0.581 s after LTO, RFF, RHO, later than the default LHS at 0.557 s"]
 fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     let sc = Scenario::normal_walking().unwrap();
     let base = run(&sc);
@@ -237,4 +237,124 @@ fn winter_sign_convention_static_check() {
     let t0 = model.right_foot_moment_about_toe(&q3, &qd, &a0, &m0);
     let t1 = model.right_foot_moment_about_toe(&q3, &qd, &a1, &m1);
     assert!(t1 < t0, "{t0} {t1}");
+}
+
+/// The shipped step walks: with the folded-leg fall check on it completes with no contact
+/// diagnostic, the hip stays above 0.8 m (0.85 m measured; standing ≈ 0.9 m), every knee
+/// bends between −0.15 and 1.3 rad, and the state at LHS matches the mirrored initial state
+/// to RMS 3.49° and 51.4°/s (asserted < 4° and < 60°/s).
+#[test]
+fn default_walks_upright_and_nearly_periodic() {
+    let mut sc = Scenario::normal_walking().unwrap();
+    sc.options.fall.leg_inverted = true;
+    let model = sc.model().unwrap();
+    let r = sc.simulate().unwrap();
+    let s = &r.summary;
+    assert_eq!(s.status, Status::Completed, "{}", s.event_table());
+    assert!(
+        !s.events.iter().any(|e| e.kind.is_diagnostic()),
+        "{}",
+        s.event_table()
+    );
+    let mut hip_min = f64::INFINITY;
+    for smp in &r.trajectory.samples {
+        let q: crate::onyshko_winter::Q = smp.y.fixed_rows::<7>(0).into_owned();
+        hip_min = hip_min.min(
+            model
+                .point(
+                    smp.phase,
+                    crate::onyshko_winter::Point::RightHip,
+                    &q,
+                    sc.initial.s,
+                )
+                .y,
+        );
+        for knee in [q[2] - q[1], q[4] - q[5]] {
+            assert!(
+                (-0.15..1.3).contains(&knee),
+                "knee {knee} rad at t {}",
+                smp.t
+            );
+        }
+    }
+    assert!(hip_min > 0.8, "lowest hip {hip_min} m");
+    let m = Mismatch::of(&sc.params, &sc.initial, &s.final_theta, &s.final_omega);
+    assert!(
+        m.rms_theta().to_degrees() < 4.0,
+        "{}",
+        m.table(&sc.params, &sc.initial)
+    );
+    assert!(
+        m.rms_omega().to_degrees() < 60.0,
+        "{}",
+        m.table(&sc.params, &sc.initial)
+    );
+}
+
+/// Paper: "a small change in a knee moment can be compensated by changes at the hip and
+/// ankle". Here: M_rk + 3 N·m through Phase 3 moves the state at RHO; constant offsets of
+/// M_rh and M_ra in Phase 3 found by CMA-ES (2 variables, 240 simulations) bring it back:
+/// the compensated distance is below a fifth of the uncompensated one.
+#[test]
+fn a_knee_moment_change_is_compensated_at_hip_and_ankle() {
+    use super::cma::{minimize, CmaOptions};
+    let sc = Scenario::normal_walking().unwrap();
+    let rho_state = |extra: &[Perturbation]| -> Option<(f64, [f64; 7])> {
+        let mut sc = sc.with_schedule(sc.schedule.clone().perturbed(extra.to_vec()).ok()?);
+        sc.options.recording = Recording::None;
+        sc.options.t_max = 0.4;
+        let r = sc.simulate().ok()?;
+        let e = r
+            .summary
+            .events
+            .iter()
+            .find(|e| e.kind == EventKind::RightHeelOff)?;
+        // The step was stopped at t_max in Phase 4; integrate only to RHO instead.
+        let mut at_rho = sc.clone();
+        at_rho.options.t_max = e.t;
+        let r = at_rho.simulate().ok()?;
+        Some((e.t, r.summary.final_theta))
+    };
+    let distance = |a: (f64, [f64; 7]), b: (f64, [f64; 7])| -> f64 {
+        // Time in units of 1 ms, angles in units of 0.01 rad (θ2…θ7; θ1 is fixed in Phase 3).
+        let dt = (a.0 - b.0) / 1e-3;
+        let dq: f64 = (1..7).map(|i| ((a.1[i] - b.1[i]) / 0.01).powi(2)).sum();
+        (dt * dt + dq).sqrt()
+    };
+    let offset = |joint: usize, value: f64| Perturbation {
+        joint,
+        window: Window::Phase(Phase::FootFlat),
+        scale: 1.0,
+        offset: value,
+    };
+    let base = rho_state(&[]).expect("default reaches RHO");
+    let knee = offset(1, 3.0);
+    let moved = distance(rho_state(&[knee]).expect("RHO with the knee change"), base);
+    assert!(
+        moved > 1.0,
+        "the knee change barely moves the state at RHO: {moved}"
+    );
+    let cost = |x: &[f64]| -> f64 {
+        rho_state(&[knee, offset(2, x[0]), offset(0, x[1])])
+            .map_or(1e9, |state| distance(state, base))
+    };
+    let options = CmaOptions {
+        sigma0: 2.0,
+        lambda: 8,
+        max_generations: 30,
+        x_tol: 1e-3,
+        seed: 7,
+    };
+    let best = minimize(cost, &[0.0, 0.0], &options, |_, _| {});
+    eprintln!(
+        "knee +3 N·m: distance {moved:.2}; compensated {:.3} with M_rh {:+.3}, M_ra {:+.3} N·m",
+        best.f, best.x[0], best.x[1]
+    );
+    assert!(
+        best.f < 0.2 * moved,
+        "compensated {} vs uncompensated {moved} (M_rh {:+.2}, M_ra {:+.2} N·m)",
+        best.f,
+        best.x[0],
+        best.x[1]
+    );
 }

@@ -115,7 +115,7 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
             EventKind::RightFootFlat => q[0] - model.params().beta,
             EventKind::RightHeelOff => {
                 let (q, qd, qdd) = sys.kinematics(t, y)?;
-                model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t))
+                model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t, y))
             }
             EventKind::LeftHeelStrike => sys.point(Point::LeftHeel, y).y,
             EventKind::FallHatTilt => {

@@ -30,5 +30,6 @@ mod tests;
 pub use consistency::{make_consistent, ConsistencyReport};
 pub use events::EventKind;
 pub use options::{FallCriteria, ImpactModel, IntegratorChoice, Recording, SimOptions};
-pub use simulator::{simulate, InitialState};
+pub use simulator::{simulate, simulate_with_feedback, InitialState};
+pub use system::MomentFeedback;
 pub use trajectory::{EventRecord, Sample, SimResult, Status, Summary, Trajectory};

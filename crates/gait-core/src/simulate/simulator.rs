@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::events::{watched, EventKind};
 use super::options::{IntegratorChoice, Recording, SimOptions};
-use super::system::{join, split, PhaseSystem, State, NY};
+use super::system::{join, split, MomentFeedback, PhaseSystem, State, NY};
 use super::trajectory::{EventRecord, Sample, SimResult, Status, Summary, Trajectory};
 use super::transitions;
 use crate::error::{GaitError, Result};
@@ -80,21 +80,34 @@ pub fn simulate(
     initial: &InitialState,
     options: &SimOptions,
 ) -> Result<SimResult> {
+    simulate_with_feedback(model, schedule, None, initial, options)
+}
+
+/// [`simulate`] with state feedback added to the schedule's moments (closed loop). The
+/// trajectory's derived moments ([`crate::simulate::Trajectory`]) are the schedule's only;
+/// evaluate `feedback` at the samples for the applied ones.
+pub fn simulate_with_feedback(
+    model: &OnyshkoWinter,
+    schedule: &MomentSchedule,
+    feedback: Option<&dyn MomentFeedback>,
+    initial: &InitialState,
+    options: &SimOptions,
+) -> Result<SimResult> {
     options.validate()?;
     initial.validate()?;
     match options.integrator {
         IntegratorChoice::Euler { h } => {
             let mut integ = Euler::<NY>::new(h)?;
-            Ok(run(&mut integ, model, schedule, initial, options))
+            Ok(run(&mut integ, model, schedule, feedback, initial, options))
         }
         IntegratorChoice::Rk4 { h } => {
             let mut integ = Rk4::<NY>::new(h)?;
-            Ok(run(&mut integ, model, schedule, initial, options))
+            Ok(run(&mut integ, model, schedule, feedback, initial, options))
         }
         IntegratorChoice::Dopri5 { .. } | IntegratorChoice::Dopri5Fixed { .. } => {
             let mut integ =
                 Dopri5::<NY>::new(options.integrator.dopri5_options(options.max_steps))?;
-            Ok(run(&mut integ, model, schedule, initial, options))
+            Ok(run(&mut integ, model, schedule, feedback, initial, options))
         }
     }
 }
@@ -103,6 +116,7 @@ fn run<I: Integrator<NY>>(
     integ: &mut I,
     model: &OnyshkoWinter,
     schedule: &MomentSchedule,
+    feedback: Option<&dyn MomentFeedback>,
     initial: &InitialState,
     options: &SimOptions,
 ) -> SimResult {
@@ -128,7 +142,8 @@ fn run<I: Integrator<NY>>(
     let status = 'outer: loop {
         let mut watch = watched(phase, options.fall, options.strict_contacts);
         let kinds: Vec<EventKind> = watch.iter().map(|e| e.g.kind).collect();
-        let mut sys = PhaseSystem::new(model, schedule, phase, phase_start, s);
+        let mut sys =
+            PhaseSystem::new(model, schedule, phase, phase_start, s).with_feedback(feedback);
         if let Some((deadline, budget)) = deadline {
             sys.set_deadline(deadline, budget);
         }
@@ -320,10 +335,11 @@ fn run<I: Integrator<NY>>(
                 }
                 // A heel-off moment already negative at RFF: heel off at once.
                 if phase == Phase::FootFlat {
-                    let sys = PhaseSystem::new(model, schedule, phase, phase_start, s);
+                    let sys = PhaseSystem::new(model, schedule, phase, phase_start, s)
+                        .with_feedback(feedback);
                     if let Ok((q, qd, qdd)) = sys.kinematics(t, &y) {
                         let m_toe =
-                            model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t));
+                            model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t, &y));
                         if m_toe < 0.0 {
                             y = transitions::right_heel_off(model, &y);
                             events.push(record(EventKind::RightHeelOff, t, phase, Phase::ToePivot));

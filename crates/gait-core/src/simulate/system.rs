@@ -50,7 +50,16 @@ pub struct PhaseSystem<'a> {
     pub phase_start: f64,
     /// Phase 1 left-toe offset S (m).
     pub s: f64,
+    /// State feedback added to the schedule's moments (none for the paper's open-loop step).
+    pub feedback: Option<&'a dyn MomentFeedback>,
     cache: Rc<Cache>,
+}
+
+/// Joint moments that depend on the state, added to a [`MomentSchedule`]'s: a controller
+/// (e.g. PD tracking of a reference walk, [`crate::scenario::tracking`]) in closed loop.
+pub trait MomentFeedback {
+    /// Moments (N·m, [`Moments`] order) at time `t` in `phase` for the state (θ, θ̇).
+    fn moments(&self, t: f64, phase: Phase, q: &Q, qd: &Q) -> Moments;
 }
 
 /// The last evaluations, shared by the clones of one phase system (the integrator's and the
@@ -83,8 +92,15 @@ impl<'a> PhaseSystem<'a> {
             phase,
             phase_start,
             s,
+            feedback: None,
             cache: Rc::default(),
         }
+    }
+
+    /// The same system with `feedback` added to the schedule's moments.
+    pub fn with_feedback(mut self, feedback: Option<&'a dyn MomentFeedback>) -> Self {
+        self.feedback = feedback;
+        self
     }
 
     /// Stop at the wall-clock `deadline` (checked every 64 evaluations); `budget` (s) is
@@ -153,10 +169,20 @@ impl<'a> PhaseSystem<'a> {
             .position(&trig, self.s)
     }
 
-    /// The joint moments at `t`.
+    /// The joint moments at `(t, y)`: the schedule's, plus the feedback's if there is one.
     #[inline]
-    pub fn moments(&self, t: f64) -> Moments {
-        self.schedule.at(t, self.phase, self.phase_start)
+    pub fn moments(&self, t: f64, y: &State) -> Moments {
+        let scheduled = self.schedule.at(t, self.phase, self.phase_start);
+        match self.feedback {
+            None => scheduled,
+            Some(feedback) => {
+                let (q, mut qd) = split(y);
+                if self.phase == Phase::FootFlat {
+                    qd[0] = 0.0;
+                }
+                scheduled + feedback.moments(t, self.phase, &q, &qd)
+            }
+        }
     }
 
     /// θ, θ̇ (θ̇1 = 0 in Phase 3) and θ̈ at `(t, y)`.
@@ -173,7 +199,7 @@ impl<'a> PhaseSystem<'a> {
         }
         let qdd = self
             .model
-            .accelerations(self.phase, &q, &qd, &self.moments(t), self.s)
+            .accelerations(self.phase, &q, &qd, &self.moments(t, y), self.s)
             .map_err(|e| match e {
                 crate::GaitError::SingularMassMatrix { phase, .. } => {
                     crate::GaitError::SingularMassMatrix { t, phase }

@@ -365,3 +365,51 @@ fn chattering_and_wall_clock_budget_abort_the_step() {
         .to_string()
         .contains("wall_clock_budget"));
 }
+
+/// Feedback that adds fixed moments, whatever the state.
+struct ConstantFeedback(crate::onyshko_winter::Moments);
+
+impl MomentFeedback for ConstantFeedback {
+    fn moments(&self, _t: f64, _phase: Phase, _q: &Q, _qd: &Q) -> crate::onyshko_winter::Moments {
+        self.0
+    }
+}
+
+/// Feedback is added to the schedule's moments and nothing else: splitting constant moments
+/// `a + b` into a schedule `a` and a feedback `b` gives the bitwise same step through all
+/// four transitions (the RHO criterion and the recorded moments included).
+#[test]
+fn feedback_adds_to_the_schedule_and_nothing_else() {
+    let (model, schedule, init) = synthetic_step();
+    let MomentSchedule::Constant { moments } = schedule else {
+        unreachable!("the synthetic step has constant moments")
+    };
+    let b = [3.0, -2.0, 1.5, -1.0, 0.5, 2.5];
+    let a: [f64; 6] = std::array::from_fn(|j| moments[j] - b[j]);
+    let feedback = ConstantFeedback(crate::onyshko_winter::Moments::from(b));
+    let options = SimOptions {
+        recording: Recording::Interval { dt: 1e-3 },
+        ..SimOptions::default()
+    };
+    let summed: [f64; 6] = std::array::from_fn(|j| a[j] + b[j]);
+    let whole = simulate(&model, &constant(summed), &init, &options).unwrap();
+    let split_run =
+        simulate_with_feedback(&model, &constant(a), Some(&feedback), &init, &options).unwrap();
+    assert_eq!(whole.summary.status, Status::Completed);
+    assert_eq!(whole.summary, split_run.summary);
+    assert_eq!(
+        whole.trajectory.samples.len(),
+        split_run.trajectory.samples.len()
+    );
+    for (w, s) in whole
+        .trajectory
+        .samples
+        .iter()
+        .zip(&split_run.trajectory.samples)
+    {
+        assert_eq!(w.y, s.y);
+    }
+    // Without feedback the schedule `a` alone gives another step.
+    let alone = simulate(&model, &constant(a), &init, &options).unwrap();
+    assert_ne!(alone.summary.final_theta, whole.summary.final_theta);
+}

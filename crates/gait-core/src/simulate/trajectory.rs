@@ -239,7 +239,7 @@ fn derive(
     let phase = smp.phase;
     Ok(Derived {
         qdd,
-        moments: sys.moments(smp.t),
+        moments: sys.moments(smp.t, &smp.y),
         points: model.points(phase, &q, s),
         grf: model.floor_reactions(phase, &q, &qd, &qdd, s),
         hip_spring: if phase == Phase::DoubleSupport {
