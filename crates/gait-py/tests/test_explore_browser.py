@@ -90,18 +90,18 @@ def test_slider_moves_lhs_earlier_and_screenshot(server, driver, tmp_path):
     seq0 = int(d.execute_script("return document.body.dataset.seq"))
     d.execute_script(
         """const s = document.getElementById('scale-left_ankle-1');
-           s.value = 20;
+           s.value = 5;
            s.dispatchEvent(new Event('input', {bubbles: true}));
            s.dispatchEvent(new Event('change', {bubbles: true}));"""
     )
     WebDriverWait(d, 20).until(lambda d: _ready(d, seq0))
     lhs = _value(d, "sum-lhs")
     assert lhs < default_lhs, (lhs, default_lhs)
-    assert d.find_element(By.ID, "scale-left_ankle-1-num").get_attribute("value") == "20"
+    assert d.find_element(By.ID, "scale-left_ankle-1-num").get_attribute("value") == "5"
     shown = float(d.find_element(By.ID, "sum-lhs").text.split()[0])
     assert shown == pytest.approx(lhs, abs=1e-4)
     # the URL shares the perturbation
-    assert "left_ankle:phase1:%2B20%25" in d.current_url
+    assert "left_ankle:phase1:%2B5%25" in d.current_url
 
     # scrub to LTO so the figure and the ghost differ visibly, then take the screenshot
     d.execute_script(

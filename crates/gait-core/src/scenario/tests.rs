@@ -141,10 +141,12 @@ fn more_right_ankle_dorsiflexion_after_heel_contact_delays_foot_flat() {
 }
 
 /// Paper: "more initial left ankle moment raises the floor reaction force". Here: M_la × 1.2
-/// in Phase 1 raises `summary.peak_vertical_grf`.
+/// in Phase 1 raises the peak vertical floor reaction over Phase 1 (both runs stopped at the
+/// default's LTO, so a later fall cannot count).
 #[test]
 fn more_initial_left_ankle_moment_raises_the_peak_floor_reaction() {
-    let sc = Scenario::normal_walking().unwrap();
+    let mut sc = Scenario::normal_walking().unwrap();
+    sc.options.t_max = event(&run(&sc), EventKind::LeftToeOff);
     let base = run(&sc);
     let pert = perturbed(
         &sc,
@@ -154,6 +156,10 @@ fn more_initial_left_ankle_moment_raises_the_peak_floor_reaction() {
             scale: 1.2,
             offset: 0.0,
         },
+    );
+    eprintln!(
+        "peak vertical floor reaction over Phase 1: default {:.1} N, M_la × 1.2 {:.1} N",
+        base.peak_vertical_grf, pert.peak_vertical_grf
     );
     assert!(
         pert.peak_vertical_grf > base.peak_vertical_grf,
@@ -240,7 +246,7 @@ fn winter_sign_convention_static_check() {
 }
 
 /// The shipped step walks: with the folded-leg fall check on it completes with no contact
-/// diagnostic, the hip stays above 0.8 m (0.85 m measured; standing ≈ 0.9 m), every knee
+/// diagnostic, the hip stays above 0.8 m (0.924 m measured), every knee
 /// bends between −0.15 and 1.3 rad, and the state at LHS matches the mirrored initial state
 /// to RMS 3.49° and 51.4°/s (asserted < 4° and < 60°/s).
 #[test]
@@ -277,6 +283,7 @@ fn default_walks_upright_and_nearly_periodic() {
             );
         }
     }
+    eprintln!("lowest hip {hip_min:.3} m");
     assert!(hip_min > 0.8, "lowest hip {hip_min} m");
     let m = Mismatch::of(&sc.params, &sc.initial, &s.final_theta, &s.final_omega);
     assert!(
