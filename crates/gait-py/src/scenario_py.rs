@@ -489,6 +489,43 @@ impl PyScenario {
         guard(|| self.run(py, None, options))
     }
 
+    /// Walk up to `steps` steps (GIL released): at each LHS the left heel strikes (an
+    /// impulse that stops it, the right toe still pinned), left and right swap and the next
+    /// step starts in Phase 1 under the same schedule, its clock continuing. Stops at the
+    /// first step that does not complete; returns one `Result` per step simulated (each in
+    /// its own frame, origin at its right heel). Keywords as `simulate`.
+    #[pyo3(signature = (steps, **options))]
+    fn walk(
+        &self,
+        py: Python<'_>,
+        steps: usize,
+        options: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Vec<PySimResult>> {
+        guard(|| {
+            if steps == 0 {
+                return Err(crate::errors::value_error(
+                    py,
+                    "steps",
+                    "must be at least 1",
+                ));
+            }
+            let options = apply_options(py, &self.inner.options, options)?;
+            let model = self.model_of(py)?;
+            let schedule = self.inner.schedule.clone();
+            let initial = self.inner.initial;
+            let walked = py
+                .detach(|| gait_core::simulate::walk(&model, &schedule, &initial, &options, steps))
+                .into_py_result(py)?;
+            Ok(walked
+                .steps
+                .into_iter()
+                .map(|(start, result)| {
+                    PySimResult::new(result, model.clone(), schedule.clone(), start.s)
+                })
+                .collect())
+        })
+    }
+
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
         other
             .cast::<Self>()

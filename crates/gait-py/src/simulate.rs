@@ -276,7 +276,12 @@ struct DerivedArrays {
 }
 
 impl PySimResult {
-    fn new(result: SimResult, model: ow::OnyshkoWinter, schedule: MomentSchedule, s: f64) -> Self {
+    pub(crate) fn new(
+        result: SimResult,
+        model: ow::OnyshkoWinter,
+        schedule: MomentSchedule,
+        s: f64,
+    ) -> Self {
         Self {
             summary: result.summary,
             trajectory: result.trajectory,

@@ -166,3 +166,18 @@ def test_limits_as_scenario_options(synthetic):
         synthetic.with_options(max_events=0)
     with pytest.raises(gaitdyn.GaitValueError, match=r"^wall_clock_budget:"):
         synthetic.with_options(wall_clock_budget=-1.0)
+
+
+def test_walk_runs_steps_in_a_row_until_one_does_not_complete():
+    sc = gaitdyn.Scenario.normal_walking()
+    steps = sc.walk(3)
+    assert steps[0].status == "completed"
+    assert steps[0].summary["step_time"] == pytest.approx(gaitdyn.simulate(sc).summary["step_time"])
+    assert 2 <= len(steps) <= 3
+    # each step's clock continues from the previous one's end
+    assert steps[1].t[0] == pytest.approx(steps[0].t[-1], abs=1e-12)
+    assert all(s.status == "completed" for s in steps[:-1])
+    # the second step starts with both feet on the floor (double support)
+    assert steps[1].phase[0] == 1
+    with pytest.raises(gaitdyn.GaitValueError, match="steps"):
+        sc.walk(0)

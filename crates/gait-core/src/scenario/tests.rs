@@ -365,3 +365,32 @@ fn a_knee_moment_change_is_compensated_at_hip_and_ankle() {
         best.x[1]
     );
 }
+
+/// Several steps of the shipped default: the first completes; the heel strike and swap give
+/// the second step a start that differs from the first's by the mirrored-state mismatch
+/// (the tuned step is not periodic), and the report says how far the walk got.
+#[test]
+fn default_walk_reports_each_step() {
+    let sc = Scenario::normal_walking().unwrap();
+    let model = sc.model().unwrap();
+    let mut o = sc.options;
+    o.recording = Recording::None;
+    let w = crate::simulate::walk(&model, &sc.schedule, &sc.initial, &o, 3).unwrap();
+    assert_eq!(w.steps[0].1.summary.status, Status::Completed);
+    assert!(w.steps.len() >= 2);
+    let changes = w.start_changes();
+    eprintln!(
+        "walk: {} of {} steps completed, {:.3} m; step 2 ended {} at {:.3} s; start changes {:?}",
+        w.completed(),
+        w.steps.len(),
+        w.distance(),
+        w.steps[1].1.summary.status.name(),
+        w.steps[1].0.t0 + w.steps[1].1.summary.step_time,
+        changes
+    );
+    assert!(
+        changes[0].0 > 1e-3,
+        "a periodic gait would need no tuning report"
+    );
+    assert_eq!(w.steps[1].0.t0, w.steps[0].1.summary.step_time);
+}

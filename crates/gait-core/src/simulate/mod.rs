@@ -13,6 +13,7 @@
 //! * [`simulator`]: the loop.
 //! * [`trajectory`]: samples, derived quantities, CSV and the summary.
 //! * [`consistency`]: making measured initial conditions consistent with double support.
+//! * [`walk`]: several steps in a row (heel-strike impact, left/right swap).
 
 pub mod consistency;
 pub mod events;
@@ -23,6 +24,7 @@ pub mod simulator;
 pub mod system;
 pub mod trajectory;
 pub mod transitions;
+pub mod walk;
 
 #[cfg(test)]
 mod tests;
@@ -33,3 +35,4 @@ pub use options::{FallCriteria, ImpactModel, IntegratorChoice, Recording, SimOpt
 pub use simulator::{simulate, simulate_with_feedback, InitialState};
 pub use system::MomentFeedback;
 pub use trajectory::{EventRecord, Sample, SimResult, Status, Summary, Trajectory};
+pub use walk::{walk, Walk};

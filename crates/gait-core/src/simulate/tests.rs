@@ -413,3 +413,82 @@ fn feedback_adds_to_the_schedule_and_nothing_else() {
     let alone = simulate(&model, &constant(a), &init, &options).unwrap();
     assert_ne!(alone.summary.final_theta, whole.summary.final_theta);
 }
+
+/// The LHS impact stops the left heel, conserves the generalised momentum along every motion
+/// that keeps the heel still (a null-space basis of J from its SVD), and loses exactly the
+/// Carnot energy ½ Δθ̇ᵀ A Δθ̇ (never gains).
+#[test]
+fn heel_strike_stops_the_heel_and_conserves_momentum_off_it() {
+    let model = OnyshkoWinter::table_a1();
+    let mut rng = SplitMix(33);
+    for _ in 0..50 {
+        let (q, qd) = rng.state(0.2, 2.0);
+        let y = join(&q, &qd);
+        let (_, qd2) = split(&transitions::left_heel_strike(&model, &y).unwrap());
+        let heel = model.point_velocity(Phase::ToePivot, Point::LeftHeel, &q, &qd2);
+        assert!(heel.norm() < 1e-12, "heel velocity after impact {heel}");
+        let a = model.mass_matrix(Phase::ToePivot, &q);
+        let jac = model.point_jacobian(Phase::ToePivot, Point::LeftHeel, &q);
+        let svd = jac.transpose().svd(true, false);
+        let u = svd.u.unwrap();
+        let p_before = a * qd;
+        let p_after = a * qd2;
+        // U (7 × 2) spans range(Jᵀ); projecting the unit vectors off it spans null(J).
+        let mut basis = Vec::new();
+        for k in 0..7 {
+            let mut v = Q::zeros();
+            v[k] = 1.0;
+            let proj = v - u * (u.transpose() * v);
+            if proj.norm() > 1e-6 {
+                basis.push(proj);
+            }
+        }
+        assert!(basis.len() >= 5);
+        for v in &basis {
+            let (b, c) = (v.dot(&p_before), v.dot(&p_after));
+            assert!(
+                (b - c).abs() < 1e-11 * p_before.norm().max(1.0),
+                "{b} vs {c}"
+            );
+        }
+        let dq = qd - qd2;
+        let carnot = 0.5 * dq.dot(&(a * dq));
+        let (t1, t2) = (0.5 * qd.dot(&p_before), 0.5 * qd2.dot(&p_after));
+        assert!(t2 <= t1 + 1e-12);
+        assert!(
+            ((t1 - t2) - carnot).abs() < 1e-10 * t1.max(1.0),
+            "{t1} − {t2} vs {carnot}"
+        );
+    }
+}
+
+/// A step's end state, after the heel strike and the left/right swap, is a consistent Phase 1
+/// state: both hips meet (|Δ| ≤ 1e-9 m, |Δ̇| ≤ 1e-9 m/s: one kinematic chain toe → heel becomes
+/// two chains from the pins), both feet are on the floor, and a two-step walk of the
+/// synthetic step runs its second step from there, its clock continuing.
+#[test]
+fn next_step_is_a_consistent_double_support_state() {
+    let (model, schedule, init) = synthetic_step();
+    let w = walk(&model, &schedule, &init, &SimOptions::default(), 2).unwrap();
+    let (_, first) = &w.steps[0];
+    assert_eq!(first.summary.status, Status::Completed);
+    assert_eq!(first.summary.final_phase, Phase::ToePivot);
+    let y = join(
+        &Q::from(first.summary.final_theta),
+        &Q::from(first.summary.final_omega),
+    );
+    let after = transitions::left_heel_strike(&model, &y).unwrap();
+    let (q, qd, s) = transitions::next_step(&model, &after);
+    let (gap, gap_rate) = model.hip_gap(&q, &qd, s);
+    assert!(gap.norm() < 1e-9, "hip gap {gap}");
+    assert!(gap_rate.norm() < 1e-9, "hip gap rate {gap_rate}");
+    for point in [Point::RightHeel, Point::LeftToe] {
+        let p = model.point(Phase::DoubleSupport, point, &q, s);
+        assert!(p.y.abs() < 1e-9, "{point:?} at {p}");
+    }
+    assert!(w.steps.len() == 2);
+    let (start2, _) = &w.steps[1];
+    assert_eq!(start2.t0, first.summary.step_time + init.t0);
+    assert_eq!(start2.theta, <[f64; 7]>::from(q));
+    assert_eq!(w.start_changes().len(), 1);
+}
