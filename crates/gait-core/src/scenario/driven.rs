@@ -21,7 +21,9 @@
 //! impact) and LHS (70.5 %) with the default [`DrivenConfig`]; played back open loop through
 //! [`crate::simulate::simulate`] the tabulated moments do not reproduce it (LTO 6–7 %, then
 //! the model falls at ≈ 0.25 s): the free heel/toe pivot amplifies the small Phase 1
-//! mismatch (spring damper and finite-difference velocities).
+//! mismatch (spring damper and finite-difference velocities). The shipped default is built
+//! by [`super::tracking`] instead: PD tracking inside the simulator itself, so the applied
+//! moments are exactly consistent with its dynamics; only [`Reference`] is shared.
 //!
 //! Per evaluation the equations `[a_ij] θ̈ = b(θ, θ̇, 0) + B m` of the phase (with the Phase 1
 //! spring-damper from the current, slightly open, hip gap) are rearranged for the unknowns and

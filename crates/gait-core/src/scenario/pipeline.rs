@@ -1,4 +1,4 @@
-//! How the shipped normal-walking step is made from Winter's tables, in two tuned stages.
+//! How the shipped normal-walking step is made from Winter's tables: three stages, two of them tuned.
 //!
 //! 1. **Data** ([`NormalWalkingBuild::new`]): the initial state at right heel contact from
 //!    Table A.3 (left leg half a stride later), made consistent with double support; the

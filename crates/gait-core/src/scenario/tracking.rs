@@ -6,7 +6,8 @@
 //!
 //! `M_j(t) = M_j^W(t) + K_p,j (φ_j^ref − φ_j) + K_d,j (φ̇_j^ref − φ̇_j)`
 //!
-//! with `M^W` Winter's moments (time-indexed, dynamically similar), `φ_j = θ_distal − θ_proximal`
+//! with `M^W` the feed-forward (in [`super::pipeline`] Winter's moments as phase-relative
+//! histories, corrected by CMA-ES), `φ_j = θ_distal − θ_proximal`
 //! joint j's relative angle in the sign of the paper's moment terms (+M on the distal
 //! segment, −M on the proximal one, so the PD term does positive work toward the reference),
 //! and the reference `θ^ref(t)` Winter's kinematics ([`super::driven::Reference`], a Fourier
@@ -49,18 +50,18 @@ pub struct TrackingConfig {
     pub kd: [f64; N_MOMENTS],
     /// Blend time τ from the initial state onto Winter's reference (s).
     pub blend: f64,
-    /// Factor on Winter's feed-forward moments.
-    pub feedforward: f64,
 }
 
 impl Default for TrackingConfig {
+    /// Stiff enough to hold the stance leg and HAT (≈ 300 N·m/rad), softer on the swing leg;
+    /// lightly damped: with 20 N·m·s/rad the light feet get modes of a few ms that a history
+    /// sampled every 0.5–1 ms does not carry into the open-loop playback.
     fn default() -> Self {
         Self {
             step_time: 0.55,
             kp: [300.0, 300.0, 300.0, 300.0, 100.0, 30.0],
             kd: [6.0, 6.0, 6.0, 6.0, 2.0, 0.6],
             blend: 0.1,
-            feedforward: 1.0,
         }
     }
 }
