@@ -5,6 +5,12 @@
 //! The random numbers come from a SplitMix64 generator with a fixed seed (Box–Muller normals),
 //! and a generation's λ candidates are evaluated in parallel (rayon) but sorted
 //! deterministically, so a run is reproducible bit for bit.
+//!
+//! Why written here: argmin has no CMA-ES, and a Nelder–Mead search (this project's first
+//! tuner, retired) stalled on this 24–42-variable, discontinuous cost (events appear and
+//! vanish); the `cmaes` crate (0.2) brings plotters and FreeType by default and evaluates a
+//! generation serially. This one is ≈ 200 lines on nalgebra's `SymmetricEigen`, evaluates a
+//! generation in parallel, and is bit-reproducible for any thread count.
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use rayon::prelude::*;
