@@ -45,7 +45,7 @@ fn default_completes_a_step_with_all_events_in_order() {
 }
 
 #[test]
-#[ignore = "does not hold for the shipped default: +20 % M_la in Phase 1 falls (hip low) at 0.581 s after LTO, RFF, RHO, later than the default LHS at 0.557 s"]
+#[ignore = "does not hold for the shipped default: +20 % M_la in Phase 1 falls (hip low) at 0.581 s after LTO, RFF, RHO, later than the default LHS at 0.557 s (+1 … +8 % do give an earlier LHS and a shorter step; +15 … +28 % all fall: README, docs/make_sweep_figure.py)"]
 fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     let sc = Scenario::normal_walking().unwrap();
     let base = run(&sc);
