@@ -212,8 +212,8 @@ def load_base_scenario() -> BaseScenario:
         return _with_note(_synthetic(), why)
     if not _walks_without_folding(res):
         why = (
-            "Scenario.normal_walking() is provisional: it completes the step but a leg "
-            "folds past horizontal on the way (see the README, 'The default step')"
+            "Scenario.normal_walking() completes the step but a leg folds past horizontal "
+            "on the way (see the README, 'The default step')"
         )
         return _with_note(_synthetic(), why)
     return base
