@@ -10,15 +10,8 @@
 
 use std::fmt::Write as _;
 
-use gait_core::hu::winter_stride::{DoubleSupportSplit, StrideFrame, WinterStride, GRAVITY};
-
-const A1: &str = include_str!("../crates/gait-core/src/hu/testdata/winter_A1_raw_coordinates.csv");
-const A2: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A2_filtered_marker_kinematics.csv");
-const A3: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A3_segment_kinematics.csv");
-const A5: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A5_reaction_forces_moments.csv");
+use gait_core::hu::fixtures;
+use gait_core::hu::winter_stride::{DoubleSupportSplit, StrideFrame, GRAVITY};
 
 const WIDTH: f64 = 720.0;
 const PANEL: f64 = 260.0;
@@ -108,7 +101,7 @@ fn main() -> gait_core::Result<()> {
     let out = std::env::args()
         .nth(1)
         .unwrap_or_else(|| "hu_winter_grf.svg".to_string());
-    let stride = WinterStride::parse(A1, A2, A3, A5)?;
+    let stride = fixtures::winter_stride()?;
     let w = stride.body.total_mass() * GRAVITY;
     let frames = stride.ground_reactions(DoubleSupportSplit::Measured)?;
     let vertical = Panel {

@@ -4,34 +4,18 @@
 //!   moments over stance (fixtures copied into `crates/gait-core/src/hu/testdata/`).
 //! * Inverse → forward (Hu et al. Sect. V): divergence vs gravity.
 
+use gait_core::hu::fixtures::{winter_stance, winter_trial};
 use gait_core::hu::leg_inverse::LegParams;
 use gait_core::hu::validation::{inverse_forward_divergence, ReferenceMotion};
-use gait_core::hu::winter_trial::{
-    mean_segment_lengths, moment_errors, parse_winter_trial, WinterFrame, BODY_MASS, STANCE_FRAMES,
-};
+use gait_core::hu::winter_trial::{mean_segment_lengths, moment_errors, BODY_MASS};
 use gait_core::hu::BodyParams;
 use gait_core::integrate::Dopri5Options;
-
-const A2: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A2_filtered_marker_kinematics.csv");
-const A3: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A3_segment_kinematics.csv");
-const A5: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A5_reaction_forces_moments.csv");
-
-fn stance() -> Vec<WinterFrame> {
-    parse_winter_trial(A2, A3, A5)
-        .unwrap()
-        .into_iter()
-        .filter(|f| STANCE_FRAMES.contains(&f.frame))
-        .collect()
-}
 
 /// Fitted parameters (README: ≈ 0.1 N·m RMS): bound 0.5 N·m RMS per joint. Nominal Table 4.1
 /// fractions are informational (README: ≈ 0.5 N·m RMS); bound 2 N·m RMS.
 #[test]
 fn winter_leg_inverse_dynamics_reproduces_a5_moments() {
-    let frames = stance();
+    let frames = winter_stance().unwrap();
     let g = 9.81;
     let fitted = LegParams::winter_fitted();
     let loads: Vec<_> = frames.iter().map(|f| fitted.inverse(&f.input, g)).collect();
@@ -40,7 +24,7 @@ fn winter_leg_inverse_dynamics_reproduces_a5_moments() {
     for (rms, _) in e {
         assert!(rms <= 0.5, "{e:?}");
     }
-    let all = parse_winter_trial(A2, A3, A5).unwrap();
+    let all = winter_trial().unwrap();
     let [lf, ll, lt] = mean_segment_lengths(&all);
     let nominal = LegParams::table_4_1(BODY_MASS, lf, ll, lt);
     let loads: Vec<_> = frames

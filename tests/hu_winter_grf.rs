@@ -8,18 +8,10 @@
 use gait_core::hu::winter_stride::{
     vertical_impulse, DoubleSupportSplit, Side, StrideFrame, WinterStride, GRAVITY,
 };
-use gait_core::hu::RawModel;
-
-const A1: &str = include_str!("../crates/gait-core/src/hu/testdata/winter_A1_raw_coordinates.csv");
-const A2: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A2_filtered_marker_kinematics.csv");
-const A3: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A3_segment_kinematics.csv");
-const A5: &str =
-    include_str!("../crates/gait-core/src/hu/testdata/winter_A5_reaction_forces_moments.csv");
+use gait_core::hu::{fixtures, RawModel};
 
 fn stride() -> WinterStride {
-    WinterStride::parse(A1, A2, A3, A5).unwrap()
+    fixtures::winter_stride().unwrap()
 }
 
 /// Single-support frames at least 4 frames (57 ms) from a change of stance foot.

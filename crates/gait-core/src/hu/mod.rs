@@ -19,6 +19,8 @@
 
 pub mod body;
 pub mod cases;
+#[doc(hidden)]
+pub mod fixtures;
 pub mod friction;
 pub mod impact;
 pub mod inverse;

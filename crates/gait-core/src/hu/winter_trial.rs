@@ -249,25 +249,14 @@ pub fn moment_errors(frames: &[WinterFrame], computed: &[LegJointLoads]) -> [(Re
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::hu::fixtures::{winter_stance, A2, A3, A5};
     use crate::hu::leg_inverse::LegParams;
-
-    const A2: &str = include_str!("testdata/winter_A2_filtered_marker_kinematics.csv");
-    const A3: &str = include_str!("testdata/winter_A3_segment_kinematics.csv");
-    const A5: &str = include_str!("testdata/winter_A5_reaction_forces_moments.csv");
-
-    fn stance() -> Vec<WinterFrame> {
-        parse_winter_trial(A2, A3, A5)
-            .unwrap()
-            .into_iter()
-            .filter(|f| STANCE_FRAMES.contains(&f.frame))
-            .collect()
-    }
 
     /// Winter's A.5 moments from A.2/A.3 and the GRF with the fitted parameters
     /// (README: ≈ 0.1 N·m RMS, ≈ 0.4 worst); bound 0.5 N·m RMS.
     #[test]
     fn reproduces_winter_a5_moments_over_stance() {
-        let frames = stance();
+        let frames = winter_stance().unwrap();
         assert_eq!(frames.len(), 42);
         let p = LegParams::winter_fitted();
         let loads: Vec<_> = frames.iter().map(|f| p.inverse(&f.input, 9.81)).collect();
