@@ -34,6 +34,7 @@ use std::path::Path;
 
 use crate::filter::{central_differences, Butterworth};
 use crate::hu::cases::HuState;
+use crate::hu::csv_cells::{csv_err, number_cell, parse_err, record_line, split_header};
 use crate::hu::inverse::InverseSolution;
 use crate::hu::raw::{Angles, RawModel};
 use crate::math::{Real, Vec2};
@@ -81,37 +82,6 @@ const NAMES: [(&str, Column); 12] = [
     ("F_g8y", Column::HeelFy),
 ];
 
-fn lookup(name: &str) -> Option<Column> {
-    NAMES
-        .iter()
-        .find(|(n, _)| n.eq_ignore_ascii_case(name.trim()))
-        .map(|(_, c)| *c)
-}
-
-/// (column, unit) of a header: `name`, `name (unit)`, `name [unit]`, `name_unit`.
-fn split_header(h: &str) -> Option<(Column, Option<&str>)> {
-    for (open, close) in [('(', ')'), ('[', ']')] {
-        if let (Some(start), true) = (h.find(open), h.ends_with(close)) {
-            let unit = h[start + open.len_utf8()..h.len() - close.len_utf8()].trim();
-            return lookup(&h[..start]).map(|c| (c, Some(unit)));
-        }
-    }
-    if let Some(c) = lookup(h) {
-        return Some((c, None));
-    }
-    // Longest matching name wins, so `x_t_m` is x_t in m, not an unknown `x` in `t_m`.
-    NAMES
-        .iter()
-        .filter_map(|&(name, col)| {
-            let head = h.get(..name.len())?;
-            let unit = h.get(name.len()..)?.strip_prefix('_')?;
-            head.eq_ignore_ascii_case(name)
-                .then_some((name.len(), col, unit))
-        })
-        .max_by_key(|&(len, _, _)| len)
-        .map(|(_, c, u)| (c, Some(u)))
-}
-
 /// Factor to SI of a unit, or `None` if it does not fit the column.
 fn unit_factor(col: Column, unit: Option<&str>) -> Option<Real> {
     let u = unit.map(|u| u.to_ascii_lowercase());
@@ -131,21 +101,6 @@ fn expected_unit(col: Column) -> &'static str {
         Column::ToeX => "m",
         Column::HeelFx | Column::HeelFy => "N",
     }
-}
-
-fn parse_err(file: &str, line: usize, column: &str, reason: impl Into<String>) -> GaitError {
-    GaitError::Parse {
-        file: file.to_owned(),
-        line,
-        column: column.to_owned(),
-        reason: reason.into(),
-    }
-}
-
-fn csv_err(file: &str, e: &csv::Error) -> GaitError {
-    #[allow(clippy::cast_possible_truncation)]
-    let line = e.position().map_or(0, |p| p.line() as usize);
-    parse_err(file, line, "", e.to_string())
 }
 
 impl KinematicsTable {
@@ -190,12 +145,11 @@ impl KinematicsTable {
             .comment(Some(b'#'))
             .from_reader(text.as_bytes());
         let headers = rdr.headers().map_err(|e| csv_err(file, &e))?.clone();
-        #[allow(clippy::cast_possible_truncation)]
-        let header_line = headers.position().map_or(1, |p| p.line() as usize);
+        let header_line = record_line(&headers, 1);
         // Column index and SI factor of each known column.
         let mut found: [Option<(usize, Real)>; 12] = [None; 12];
         for (k, h) in headers.iter().enumerate() {
-            let Some((col, unit)) = split_header(h) else {
+            let Some((col, unit)) = split_header(h, &NAMES) else {
                 continue;
             };
             let factor = unit_factor(col, unit).ok_or_else(|| {
@@ -254,24 +208,10 @@ impl KinematicsTable {
         };
         for rec in rdr.records() {
             let rec = rec.map_err(|e| csv_err(file, &e))?;
-            #[allow(clippy::cast_possible_truncation)]
-            let line = rec.position().map_or(0, |p| p.line() as usize);
+            let line = record_line(&rec, 0);
             let cell = |slot: usize| -> Result<Real> {
                 let (k, factor) = found[slot].unwrap_or((0, 1.0));
-                let name = &headers[k];
-                let s = rec
-                    .get(k)
-                    .ok_or_else(|| parse_err(file, line, name, "missing cell (row too short)"))?;
-                if s.is_empty() {
-                    return Err(parse_err(file, line, name, "empty cell"));
-                }
-                let v: Real = s
-                    .parse()
-                    .map_err(|_| parse_err(file, line, name, format!("not a number: {s:?}")))?;
-                if !v.is_finite() {
-                    return Err(parse_err(file, line, name, format!("not finite: {s:?}")));
-                }
-                Ok(v * factor)
+                Ok(number_cell(file, line, &headers, &rec, k)? * factor)
             };
             let t = cell(0)?;
             if let (Some(&tp), Some(&lp)) = (table.t.last(), table.lines.last()) {

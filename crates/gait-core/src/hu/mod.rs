@@ -19,6 +19,7 @@
 
 pub mod body;
 pub mod cases;
+pub(crate) mod csv_cells;
 #[doc(hidden)]
 pub mod fixtures;
 pub mod friction;

@@ -8,6 +8,7 @@ use std::path::Path;
 
 use super::table::{Interpolation, MomentTable, TimeBase};
 use crate::error::{GaitError, Result};
+use crate::hu::csv_cells::{self, csv_err, number_cell as cell, parse_err, record_line};
 use crate::onyshko_winter::{MOMENT_NAMES, N_MOMENTS};
 
 /// What a header cell names.
@@ -20,45 +21,18 @@ enum Column {
 }
 
 /// Known base names and their column.
-fn known_columns() -> impl Iterator<Item = (&'static str, Column)> {
-    [("t", Column::Seconds), ("percent", Column::Percent)]
-        .into_iter()
-        .chain(
-            MOMENT_NAMES
-                .iter()
-                .enumerate()
-                .map(|(j, n)| (*n, Column::Moment(j))),
-        )
-}
-
-fn lookup(name: &str) -> Column {
-    known_columns()
-        .find(|(n, _)| n.eq_ignore_ascii_case(name))
-        .map_or(Column::Extra, |(_, c)| c)
+fn known_columns() -> [(&'static str, Column); 2 + N_MOMENTS] {
+    let mut names = [("t", Column::Seconds); 2 + N_MOMENTS];
+    names[1] = ("percent", Column::Percent);
+    for (j, n) in MOMENT_NAMES.iter().enumerate() {
+        names[2 + j] = (n, Column::Moment(j));
+    }
+    names
 }
 
 /// Splits a header into (column, unit): `name`, `name_unit`, `name (unit)`, `name [unit]`.
 fn split_header(h: &str) -> (Column, Option<&str>) {
-    for (open, close) in [('(', ')'), ('[', ']')] {
-        if let (Some(start), true) = (h.find(open), h.ends_with(close)) {
-            let name = h[..start].trim();
-            let unit = h[start + open.len_utf8()..h.len() - close.len_utf8()].trim();
-            return (lookup(name), Some(unit));
-        }
-    }
-    if lookup(h) != Column::Extra {
-        return (lookup(h), None);
-    }
-    for (name, col) in known_columns() {
-        if let (Some(head), Some(rest)) = (h.get(..name.len()), h.get(name.len()..)) {
-            if head.eq_ignore_ascii_case(name) {
-                if let Some(unit) = rest.strip_prefix('_') {
-                    return (col, Some(unit));
-                }
-            }
-        }
-    }
-    (Column::Extra, None)
+    csv_cells::split_header(h, &known_columns()).unwrap_or((Column::Extra, None))
 }
 
 /// `N·m` → `Nm`: drops spaces and the product signs `· ⋅ * .`.
@@ -84,20 +58,6 @@ fn expected_unit(col: Column) -> &'static str {
         Column::Percent => "%",
         Column::Moment(_) | Column::Extra => "N·m (also Nm, N m, N*m)",
     }
-}
-
-fn parse_err(file: &str, line: usize, column: &str, reason: impl Into<String>) -> GaitError {
-    GaitError::Parse {
-        file: file.to_owned(),
-        line,
-        column: column.to_owned(),
-        reason: reason.into(),
-    }
-}
-
-fn csv_err(file: &str, e: &csv::Error) -> GaitError {
-    let line = e.position().map_or(0, |p| p.line() as usize);
-    parse_err(file, line, "", e.to_string())
 }
 
 /// Where the known columns are in the header.
@@ -161,29 +121,6 @@ fn layout(file: &str, line: usize, headers: &csv::StringRecord) -> Result<Layout
     })
 }
 
-fn cell(
-    file: &str,
-    line: usize,
-    headers: &csv::StringRecord,
-    rec: &csv::StringRecord,
-    k: usize,
-) -> Result<f64> {
-    let name = &headers[k];
-    let s = rec
-        .get(k)
-        .ok_or_else(|| parse_err(file, line, name, "missing cell (row too short)"))?;
-    if s.is_empty() {
-        return Err(parse_err(file, line, name, "empty cell"));
-    }
-    let v: f64 = s
-        .parse()
-        .map_err(|_| parse_err(file, line, name, format!("not a number: {s:?}")))?;
-    if !v.is_finite() {
-        return Err(parse_err(file, line, name, format!("not finite: {s:?}")));
-    }
-    Ok(v)
-}
-
 impl MomentTable {
     /// Reads a table from a CSV file (format: [CSV format](super#csv-format)); errors name
     /// `path`. `step_time` (s) is the nominal step duration, required when the file has a
@@ -229,7 +166,7 @@ impl MomentTable {
             .trim(csv::Trim::All)
             .from_reader(reader);
         let headers = rdr.headers().map_err(|e| csv_err(file, &e))?.clone();
-        let header_line = headers.position().map_or(1, |p| p.line() as usize);
+        let header_line = record_line(&headers, 1);
         let lay = layout(file, header_line, &headers)?;
         let (tk, tcol) = lay.time;
         let time_base = match (tcol, step_time) {
@@ -251,7 +188,7 @@ impl MomentTable {
         let mut last_line = header_line;
         for rec in rdr.records() {
             let rec = rec.map_err(|e| csv_err(file, &e))?;
-            let line = rec.position().map_or(0, |p| p.line() as usize);
+            let line = record_line(&rec, 0);
             last_line = line;
             let t = cell(file, line, &headers, &rec, tk)?;
             if let Some((tp, lp)) = prev {
