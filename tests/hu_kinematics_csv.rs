@@ -43,16 +43,7 @@ struct Run {
 /// [`ReferenceMotion::single_support`], evaluated analytically at every t; sampled at 200 Hz.
 fn forward_run(model: &RawModel) -> Run {
     let motion = ReferenceMotion::single_support();
-    let tau_of = |t: f64| {
-        let (q, qd, qdd) = motion.at(t);
-        let s = HuState {
-            theta: q,
-            theta_dot: qd,
-            x_t: 0.0,
-            x_t_dot: 0.0,
-        };
-        model.inverse_single_support(&s, &qdd).tau
-    };
+    let tau_of = |t: f64| motion.single_support_torques(model, t);
     let fr = ContactFriction::frictionless();
     let case = ContactCase::SingleSupportToeFixed;
     let mut sys = |t: f64, y: &StateVector, dy: &mut StateVector| {

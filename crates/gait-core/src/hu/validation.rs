@@ -83,6 +83,19 @@ impl ReferenceMotion {
             x_t_dot: 0.0,
         }
     }
+
+    /// The moments τ (N·m, dim 8) that produce this motion at `t` with the toe fixed:
+    /// [`RawModel::inverse_single_support`] (eqs. (22), (24)) of the exact (θ, θ̇, θ̈).
+    pub fn single_support_torques(&self, model: &RawModel, t: Real) -> Torques {
+        let (theta, theta_dot, theta_ddot) = self.at(t);
+        let s = HuState {
+            theta,
+            theta_dot,
+            x_t: 0.0,
+            x_t_dot: 0.0,
+        };
+        model.inverse_single_support(&s, &theta_ddot).tau
+    }
 }
 
 /// Inverse → forward divergence (module docs) at `checkpoints` (s, increasing, > 0) for a
@@ -122,16 +135,7 @@ pub fn inverse_forward_divergence(
     let times: Vec<Real> = (0..n).map(|k| k as Real * sample_dt).collect();
     let values: Vec<Torques> = times
         .iter()
-        .map(|&t| {
-            let (q, qd, qdd) = motion.at(t);
-            let s = HuState {
-                theta: q,
-                theta_dot: qd,
-                x_t: 0.0,
-                x_t_dot: 0.0,
-            };
-            model.inverse_single_support(&s, &qdd).tau
-        })
+        .map(|&t| motion.single_support_torques(&model, t))
         .collect();
     let table = TorqueTable::new(times, values)?;
     let mut sys =
