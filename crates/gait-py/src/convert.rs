@@ -20,7 +20,7 @@ use pyo3::types::{PyBool, PyDict, PyMapping, PyString};
 use crate::errors::{to_py_err, value_error};
 
 /// `type(obj).__name__`, for messages.
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
+pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type()
         .name()
         .map_or_else(|_| "?".to_owned(), |n| n.to_string())
@@ -199,6 +199,15 @@ pub(crate) fn params_dict<'py>(py: Python<'py>, params: &Params) -> PyResult<Bou
         dict.set_item(name, value)?;
     }
     Ok(dict)
+}
+
+/// A read-only numpy array (results cache their arrays; copy before changing them).
+pub(crate) fn frozen<T>(array: Bound<'_, T>) -> PyResult<Py<T>> {
+    array
+        .as_any()
+        .getattr("flags")?
+        .setattr("writeable", false)?;
+    Ok(array.unbind())
 }
 
 /// A 1-D float64 array.

@@ -33,7 +33,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyList, PyMapping, PyString, PyTuple};
 
-use crate::convert::{self, real_arg, type_error};
+use crate::convert::{self, real_arg, type_error, type_name};
 use crate::errors::{guard, value_error, IntoPyResult};
 
 /// Case names in [`ContactCase::ALL`] order.
@@ -89,13 +89,6 @@ fn transition_name(kind: Transition) -> &'static str {
         Transition::HeelSlip => "heel_slip",
         Transition::HeelStick => "heel_stick",
     }
-}
-
-/// `type(obj).__name__`, for messages.
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map_or_else(|_| "?".to_owned(), |n| n.to_string())
 }
 
 /// The contact case from its name.
@@ -1089,33 +1082,54 @@ fn call_moments(py: Python<'_>, f: &Bound<'_, PyAny>, t: Real, s: &HuState) -> P
     convert::vector::<8>(&out, "tau(t, theta, omega)")
 }
 
-/// A read-only numpy array.
-fn frozen<T>(array: Bound<'_, T>) -> PyResult<Py<T>> {
-    array
-        .as_any()
-        .getattr("flags")?
-        .setattr("writeable", false)?;
-    Ok(array.unbind())
-}
-
 /// The outcome of `HuLinAbelAllaire.simulate`: the samples of every piece (one contact case
 /// each) as read-only numpy arrays, the contact transitions and why it stopped. At a
 /// transition the last sample of one piece and the first of the next share the time.
 #[pyclass(name = "HuResult", module = "gaitdyn", frozen)]
 pub(crate) struct PyHuResult {
+    /// `toe_off` (the half cycle is over), `end_time` (t_end reached), `gave_up` (the
+    /// integrator gave up; see `reason`) or `max_transitions` (contact chatter).
+    #[pyo3(get)]
     status: &'static str,
+    /// Why it gave up or hit the transition limit (`""` otherwise).
+    #[pyo3(get)]
     reason: String,
+    /// Final time (s).
+    #[pyo3(get)]
     t_final: f64,
     n: usize,
+    /// Sample times (s), shape (n,).
+    #[pyo3(get)]
     t: Py<PyArray1<f64>>,
+    /// θ (rad), shape (n, 8).
+    #[pyo3(get)]
     theta: Py<PyArray2<f64>>,
+    /// θ̇ (rad/s), shape (n, 8).
+    #[pyo3(get)]
     omega: Py<PyArray2<f64>>,
+    /// Stance toe tip position x_t (m), shape (n,).
+    #[pyo3(get)]
     x_t: Py<PyArray1<f64>>,
+    /// Stance toe tip velocity ẋ_t (m/s), shape (n,).
+    #[pyo3(get)]
     x_t_dot: Py<PyArray1<f64>>,
+    /// Swing-heel position (m), shape (n, 2).
+    #[pyo3(get)]
     heel: Py<PyArray2<f64>>,
+    /// The contact case of each sample (names of `HuLinAbelAllaire.CASES`), shape (n,),
+    /// dtype object.
+    #[pyo3(get)]
     case: Py<PyAny>,
+    /// Contact transitions in time order, each a dict `t, kind, case_before, case_after`
+    /// (`kind`: heel_strike, heel_off, toe_off, toe_slip, toe_stick, heel_slip, heel_stick).
+    #[pyo3(get)]
     events: Py<PyList>,
+    /// The smooth pieces, each a dict `case, t_start, t_end, samples, constraint_drift` (m:
+    /// the largest violation of the case's position constraints over its samples).
+    #[pyo3(get)]
     pieces: Py<PyList>,
+    /// The contact case at the end.
+    #[pyo3(get)]
     final_case: &'static str,
 }
 
@@ -1175,12 +1189,12 @@ impl PyHuResult {
             reason,
             t_final: run.t,
             n,
-            t: frozen(t.into_pyarray(py))?,
-            theta: frozen(theta.into_pyarray(py))?,
-            omega: frozen(omega.into_pyarray(py))?,
-            x_t: frozen(x_t.into_pyarray(py))?,
-            x_t_dot: frozen(x_t_dot.into_pyarray(py))?,
-            heel: frozen(heel.into_pyarray(py))?,
+            t: convert::frozen(t.into_pyarray(py))?,
+            theta: convert::frozen(theta.into_pyarray(py))?,
+            omega: convert::frozen(omega.into_pyarray(py))?,
+            x_t: convert::frozen(x_t.into_pyarray(py))?,
+            x_t_dot: convert::frozen(x_t_dot.into_pyarray(py))?,
+            heel: convert::frozen(heel.into_pyarray(py))?,
             case: case.unbind(),
             events: events.unbind(),
             pieces: pieces.unbind(),
@@ -1191,88 +1205,6 @@ impl PyHuResult {
 
 #[pymethods]
 impl PyHuResult {
-    /// `toe_off` (the half cycle is over), `end_time` (t_end reached), `gave_up` (the
-    /// integrator gave up; see `reason`) or `max_transitions` (contact chatter).
-    #[getter]
-    fn status(&self) -> &'static str {
-        self.status
-    }
-
-    /// Why it gave up or hit the transition limit (`""` otherwise).
-    #[getter]
-    fn reason(&self) -> &str {
-        &self.reason
-    }
-
-    /// Final time (s).
-    #[getter]
-    fn t_final(&self) -> f64 {
-        self.t_final
-    }
-
-    /// The contact case at the end.
-    #[getter]
-    fn final_case(&self) -> &'static str {
-        self.final_case
-    }
-
-    /// Sample times (s), shape (n,).
-    #[getter]
-    fn t(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
-        self.t.clone_ref(py)
-    }
-
-    /// θ (rad), shape (n, 8).
-    #[getter]
-    fn theta(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.theta.clone_ref(py)
-    }
-
-    /// θ̇ (rad/s), shape (n, 8).
-    #[getter]
-    fn omega(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.omega.clone_ref(py)
-    }
-
-    /// Stance toe tip position x_t (m), shape (n,).
-    #[getter]
-    fn x_t(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
-        self.x_t.clone_ref(py)
-    }
-
-    /// Stance toe tip velocity ẋ_t (m/s), shape (n,).
-    #[getter]
-    fn x_t_dot(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
-        self.x_t_dot.clone_ref(py)
-    }
-
-    /// Swing-heel position (m), shape (n, 2).
-    #[getter]
-    fn heel(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.heel.clone_ref(py)
-    }
-
-    /// The contact case of each sample (names of `HuLinAbelAllaire.CASES`), shape (n,),
-    /// dtype object.
-    #[getter]
-    fn case(&self, py: Python<'_>) -> Py<PyAny> {
-        self.case.clone_ref(py)
-    }
-
-    /// Contact transitions in time order, each a dict `t, kind, case_before, case_after`
-    /// (`kind`: heel_strike, heel_off, toe_off, toe_slip, toe_stick, heel_slip, heel_stick).
-    #[getter]
-    fn events(&self, py: Python<'_>) -> Py<PyList> {
-        self.events.clone_ref(py)
-    }
-
-    /// The smooth pieces, each a dict `case, t_start, t_end, samples, constraint_drift` (m:
-    /// the largest violation of the case's position constraints over its samples).
-    #[getter]
-    fn pieces(&self, py: Python<'_>) -> Py<PyList> {
-        self.pieces.clone_ref(py)
-    }
-
     fn __len__(&self) -> usize {
         self.n
     }

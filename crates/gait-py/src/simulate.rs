@@ -227,15 +227,6 @@ fn events_list<'py>(py: Python<'py>, summary: &Summary) -> PyResult<Bound<'py, P
     Ok(list)
 }
 
-/// A read-only numpy array (the result caches its arrays; copy before changing them).
-fn frozen<T>(array: Bound<'_, T>) -> PyResult<Py<T>> {
-    array
-        .as_any()
-        .getattr("flags")?
-        .setattr("writeable", false)?;
-    Ok(array.unbind())
-}
-
 /// The outcome of `OnyshkoWinter.simulate`: status, events, summary and the recorded samples
 /// as read-only numpy arrays (one row per sample; at a transition both the pre- and
 /// post-reset states appear with the same time).
@@ -302,10 +293,10 @@ impl PySimResult {
             let theta = Array2::from_shape_fn((n, 7), |(i, j)| samples[i].y[j]);
             let omega = Array2::from_shape_fn((n, 7), |(i, j)| samples[i].y[7 + j]);
             Ok(StateArrays {
-                t: frozen(t.into_pyarray(py))?,
-                phase: frozen(phase.into_pyarray(py))?,
-                theta: frozen(theta.into_pyarray(py))?,
-                omega: frozen(omega.into_pyarray(py))?,
+                t: convert::frozen(t.into_pyarray(py))?,
+                phase: convert::frozen(phase.into_pyarray(py))?,
+                theta: convert::frozen(theta.into_pyarray(py))?,
+                omega: convert::frozen(omega.into_pyarray(py))?,
             })
         })
     }
@@ -335,14 +326,14 @@ impl PySimResult {
             let points = PyDict::new(py);
             for p in Point::ALL {
                 let xy = Array2::from_shape_fn((n, 2), |(i, j)| get(i, &|d| d.points.get(p)[j]));
-                points.set_item(p.name(), frozen(xy.into_pyarray(py))?)?;
+                points.set_item(p.name(), convert::frozen(xy.into_pyarray(py))?)?;
             }
             Ok(DerivedArrays {
-                alpha: frozen(alpha.into_pyarray(py))?,
-                moments: frozen(moments.into_pyarray(py))?,
-                grf: frozen(grf.into_pyarray(py))?,
-                hip_spring: frozen(hip_spring.into_pyarray(py))?,
-                energy: frozen(energy.into_pyarray(py))?,
+                alpha: convert::frozen(alpha.into_pyarray(py))?,
+                moments: convert::frozen(moments.into_pyarray(py))?,
+                grf: convert::frozen(grf.into_pyarray(py))?,
+                hip_spring: convert::frozen(hip_spring.into_pyarray(py))?,
+                energy: convert::frozen(energy.into_pyarray(py))?,
                 points: points.unbind(),
             })
         })
