@@ -247,6 +247,13 @@ fn bad_csv_errors_name_file_line_and_column() {
     let e = err(&body(&good).replacen("theta5", "theta_5", 1));
     assert_eq!(e, "k.csv:1:theta5: missing column");
 
+    // After comment lines the header is named on its own line, the rows on theirs.
+    let commented = format!("# trial 3\n# 200 Hz\n{}", body(&good));
+    let e = err(&commented.replacen("theta5", "theta_5", 1));
+    assert_eq!(e, "k.csv:3:theta5: missing column");
+    let e = err(&commented.replacen("1.45", "x", 1));
+    assert_eq!(e, "k.csv:4:theta4: not a number: \"x\"");
+
     let e = err(&body(&good).replacen("theta2", "theta2 (grad)", 1));
     assert_eq!(
         e,

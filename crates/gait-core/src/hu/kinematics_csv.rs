@@ -145,7 +145,11 @@ impl KinematicsTable {
             .comment(Some(b'#'))
             .from_reader(text.as_bytes());
         let headers = rdr.headers().map_err(|e| csv_err(file, &e))?.clone();
-        let header_line = record_line(&headers, 1);
+        // The csv reader numbers the header line 1 even after `#` comment lines.
+        let header_line = text
+            .lines()
+            .position(|l| !(l.is_empty() || l.starts_with('#')))
+            .map_or(1, |i| i + 1);
         // Column index and SI factor of each known column.
         let mut found: [Option<(usize, Real)>; 12] = [None; 12];
         for (k, h) in headers.iter().enumerate() {
