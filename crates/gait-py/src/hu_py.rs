@@ -9,6 +9,8 @@
 //! | `toe_friction=`, `heel_friction=` (None, float, `{"mu", "v0"}`, `{"velocities", "ratios"}`) | [`ConstantFriction`], [`TanhFriction`], [`TableFriction`] |
 //! | `.accelerations(...)`, `.forward_dynamics(...)` | [`RawModel::forward_dynamics`] |
 //! | `.inverse_dynamics(...)` | [`RawModel::inverse_dynamics`] |
+//! | `.inverse_dynamics_csv(path, ...)`, `.inverse_dynamics_csv_text(text, ...)` | [`KinematicsTable::from_csv_path`] / [`KinematicsTable::from_csv_str`], [`RawModel::inverse_from_kinematics`] with a [`HeelLoad`] |
+//! | `.inverse_forward_divergence(...)` | [`inverse_forward_divergence`] with a [`ReferenceMotion`] |
 //! | `.energy(...)`, `.landmarks(...)` | [`RawModel::energy`], [`RawModel::landmark_position`] |
 //! | `.simulate(...)` → `HuResult` | [`hu::simulate::simulate`] with [`TorqueTable`] or a callable |
 //! | `leg_inverse_dynamics(...)` | [`LegParams::inverse`] per frame |
@@ -16,15 +18,18 @@
 //! The state is θ (8,) rad, θ̇ (8,) rad/s and the stance toe tip's x_t (m), ẋ_t (m/s); the
 //! moments τ (8,) N·m are `τ_0, τ_21, …, τ_87` (see [`gait_core::hu::raw`] for the signs).
 
+use gait_core::hu::kinematics_csv::{HeelLoad, InverseFrame, KinematicsTable};
 use gait_core::hu::simulate::{
     simulate as hu_simulate, Coulomb, EndReason, HuTrajectory, SimOptions as HuOptions, Transition,
 };
 use gait_core::hu::torque_table::TorqueTable;
+use gait_core::hu::validation::{inverse_forward_divergence, ReferenceMotion};
 use gait_core::hu::{
     Angles, Anthropometry, BodyParams, ConstantFriction, ContactCase, ContactFriction, FootSplit,
     FrictionLaw, HeelContact, HuState, Landmark, LegFrame, LegParams, RawModel, SegmentMotion,
     TableFriction, TanhFriction, ToeContact, Torques,
 };
+use gait_core::integrate::Dopri5Options;
 use gait_core::math::{Real, Vec2};
 use gait_core::GaitError as CoreError;
 use numpy::ndarray::{Array1, Array2};
@@ -127,6 +132,17 @@ fn finite(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
             name,
             format!("must be finite, got {v}"),
         ))
+    }
+}
+
+/// A positive finite keyword value, `default` when left out.
+fn positive(obj: Option<&Bound<'_, PyAny>>, name: &str, default: f64) -> PyResult<f64> {
+    let Some(obj) = obj else { return Ok(default) };
+    let v = finite(obj, name)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(value_error(obj.py(), name, format!("must be > 0, got {v}")))
     }
 }
 
@@ -662,6 +678,112 @@ impl PyHu {
         })
     }
 
+    /// Inverse dynamics from a kinematics CSV file (Hu et al. Sect. V on measured
+    /// kinematics): the angles are read, unwrapped, smoothed by Winter's zero-lag
+    /// fourth-order Butterworth at `cutoff_hz` (Hz, below half the sampling rate),
+    /// differentiated by central differences, and every sample solved for τ and F.
+    ///
+    /// The file: a header, then one row per sample, uniform in time; columns `t` (s),
+    /// `theta1` … `theta8` (`rad` or `deg`, e.g. `theta3_deg`, `theta3 (deg)`), optional
+    /// `x_t` (m; without it the toe is fixed) and `F_g8x`, `F_g8y` (N, the swing heel's force
+    /// plate); other columns are ignored, `#` starts a comment line.
+    ///
+    /// `heel_load` says where the swing-heel ground force F_g8 comes from: `"free"` (single
+    /// support, F_g8 = 0), `"measured"` (the `F_g8x`, `F_g8y` columns) or `{"toe": k_t,
+    /// "heel": k_h}` (both contacts sliding: F_g1x = k_t F_g1y, F_g8x = k_h F_g8y, eqs. (12),
+    /// (13)). The contact case follows from it and from the `x_t` column.
+    ///
+    /// Returns a dict of numpy arrays, one row per sample: `t` (n,) s, `line` (n,) the CSV
+    /// line, the smoothed `theta`, `omega`, `alpha` (n, 8), `x_t`, `x_t_dot`, `x_t_ddot` (n,),
+    /// and `tau` (n, 8) N·m (`TORQUES` order), `forces` (n, 18) N (`FORCES` order),
+    /// `toe_force` and `heel_force` (n, 2) N. A bad file raises `GaitValueError` naming the
+    /// file, line and column (`walk.csv:7:theta3_deg: not a number: "x"`); an unreadable one
+    /// `GaitOSError`. The GIL is released.
+    #[pyo3(signature = (path, *, cutoff_hz, heel_load = None))]
+    fn inverse_dynamics_csv<'py>(
+        &self,
+        py: Python<'py>,
+        path: std::path::PathBuf,
+        cutoff_hz: &Bound<'py, PyAny>,
+        heel_load: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| {
+            self.inverse_csv(py, cutoff_hz, heel_load, || {
+                KinematicsTable::from_csv_path(&path)
+            })
+        })
+    }
+
+    /// As `inverse_dynamics_csv`, from CSV text; `file_label` names it in errors.
+    #[pyo3(signature = (text, *, cutoff_hz, heel_load = None, file_label = "<string>"))]
+    fn inverse_dynamics_csv_text<'py>(
+        &self,
+        py: Python<'py>,
+        text: &str,
+        cutoff_hz: &Bound<'py, PyAny>,
+        heel_load: Option<&Bound<'py, PyAny>>,
+        file_label: &str,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        guard(|| {
+            self.inverse_csv(py, cutoff_hz, heel_load, || {
+                KinematicsTable::from_csv_str(text, file_label)
+            })
+        })
+    }
+
+    /// The validation of Hu et al. Sect. V for this body: inverse dynamics of a smooth
+    /// single-support reference motion θ_ref(t) (toe fixed) sampled every `sample_dt` s,
+    /// the moments interpolated (cubic Hermite) and fed forward from the exact initial
+    /// state (DOPRI5, `rtol`, `atol`). Returns d(t) = max_i |θ_i(t) − θ_ref,i(t)| (rad) at
+    /// each of `checkpoints` (s, increasing, > 0), shape (len(checkpoints),).
+    ///
+    /// `gravity` (m/s², default the model's): at 0 the two runs agree to integration
+    /// accuracy; with gravity the stance body is an inverted pendulum and d grows
+    /// exponentially (Hu et al.: ≈ 0.1 s at 9.8). `motion` (default the built-in
+    /// single-support motion) is a dict of (8,) arrays `theta0` (rad), `rate` (rad/s),
+    /// `amplitude` (rad), `frequency` (Hz), `phase` (rad): θ_i(t) = θ0_i + rate_i t +
+    /// amplitude_i sin(2π frequency_i t + phase_i). The GIL is released.
+    #[pyo3(signature = (
+        checkpoints, *, gravity = None, sample_dt = None, rtol = None, atol = None,
+        motion = None
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn inverse_forward_divergence<'py>(
+        &self,
+        py: Python<'py>,
+        checkpoints: &Bound<'py, PyAny>,
+        gravity: Option<&Bound<'py, PyAny>>,
+        sample_dt: Option<&Bound<'py, PyAny>>,
+        rtol: Option<&Bound<'py, PyAny>>,
+        atol: Option<&Bound<'py, PyAny>>,
+        motion: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        guard(|| {
+            let checkpoints = float_list(checkpoints, "checkpoints")?;
+            check_checkpoints(py, &checkpoints)?;
+            let gravity = gravity.map_or(Ok(self.model.gravity()), |o| finite(o, "gravity"))?;
+            let sample_dt = positive(sample_dt, "sample_dt", 1e-3)?;
+            let opts = Dopri5Options::default()
+                .rtol(positive(rtol, "rtol", 1e-10)?)
+                .atol(positive(atol, "atol", 1e-12)?);
+            let motion = reference_motion(motion)?;
+            let body = self.model.body();
+            let d = py
+                .detach(|| {
+                    inverse_forward_divergence(
+                        body,
+                        gravity,
+                        &motion,
+                        sample_dt,
+                        &checkpoints,
+                        opts,
+                    )
+                })
+                .into_py_result(py)?;
+            Ok(array(py, &d))
+        })
+    }
+
     /// Mechanical energy (J): `kinetic`, `potential` (Σ m g y, zero at the floor), `total`.
     #[pyo3(signature = (theta, omega, *, x_t = None, x_t_dot = None))]
     fn energy<'py>(
@@ -759,15 +881,6 @@ impl PyHu {
                 ));
             }
             let mut opts = HuOptions::default();
-            let positive = |o: Option<&Bound<'py, PyAny>>, name: &str, default: f64| {
-                let Some(o) = o else { return Ok(default) };
-                let v = finite(o, name)?;
-                if v > 0.0 {
-                    Ok(v)
-                } else {
-                    Err(value_error(py, name, format!("must be > 0, got {v}")))
-                }
-            };
             opts.integrator.rtol = positive(rtol, "rtol", opts.integrator.rtol)?;
             opts.integrator.atol = positive(atol, "atol", opts.integrator.atol)?;
             opts.integrator.h_max = Some(positive(
@@ -839,6 +952,28 @@ impl PyHu {
 }
 
 impl PyHu {
+    /// `inverse_dynamics_csv` once the table reader is chosen: read, smooth and solve with
+    /// the GIL released.
+    fn inverse_csv<'py>(
+        &self,
+        py: Python<'py>,
+        cutoff_hz: &Bound<'py, PyAny>,
+        heel_load: Option<&Bound<'py, PyAny>>,
+        read: impl FnOnce() -> gait_core::Result<KinematicsTable> + Send,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let cutoff_hz = finite(cutoff_hz, "cutoff_hz")?;
+        let heel = heel_load_arg(heel_load)?;
+        let model = &self.model;
+        let (table, frames) = py
+            .detach(|| {
+                let table = read()?;
+                let frames = model.inverse_from_kinematics(&table, cutoff_hz, heel)?;
+                Ok((table, frames))
+            })
+            .into_py_result(py)?;
+        kinematics_dict(py, &table, &frames)
+    }
+
     /// The state, validated; ẋ_t is forced to 0 where the toe is fixed.
     fn state(
         &self,
@@ -1224,6 +1359,126 @@ impl PyHuResult {
             self.final_case
         )
     }
+}
+
+/// `heel_load=`: None or `"free"`, `"measured"`, or `{"toe": k_t, "heel": k_h}`.
+fn heel_load_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<HeelLoad> {
+    const EXPECTED: &str = "\"free\", \"measured\" or {\"toe\": k_t, \"heel\": k_h}";
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(HeelLoad::Free);
+    };
+    let py = obj.py();
+    if let Ok(name) = obj.cast::<PyString>() {
+        return match name.to_cow()?.as_ref() {
+            "free" => Ok(HeelLoad::Free),
+            "measured" => Ok(HeelLoad::Measured),
+            other => Err(value_error(
+                py,
+                "heel_load",
+                format!("unknown heel load {other:?}; expected {EXPECTED}"),
+            )),
+        };
+    }
+    if obj.cast::<PyMapping>().is_err() {
+        return Err(type_error(
+            "heel_load",
+            format!("expected {EXPECTED}, got {}", type_name(obj)),
+        ));
+    }
+    let m = mapping(obj, "heel_load")?;
+    check_keys(&m, "heel_load", &["toe", "heel"])?;
+    let toe = finite(&required(&m, "heel_load", "toe")?, "heel_load.toe")?;
+    let heel = finite(&required(&m, "heel_load", "heel")?, "heel_load.heel")?;
+    Ok(HeelLoad::Friction { toe, heel })
+}
+
+/// The dict returned by `inverse_dynamics_csv` (n samples).
+fn kinematics_dict<'py>(
+    py: Python<'py>,
+    table: &KinematicsTable,
+    frames: &[InverseFrame],
+) -> PyResult<Bound<'py, PyDict>> {
+    let n = frames.len();
+    let column = |f: fn(&InverseFrame) -> f64| -> Bound<'py, PyArray1<f64>> {
+        Array1::from_iter(frames.iter().map(f)).into_pyarray(py)
+    };
+    let rows = |k: usize, f: fn(&InverseFrame, usize) -> f64| -> Bound<'py, PyArray2<f64>> {
+        Array2::from_shape_fn((n, k), |(i, j)| f(&frames[i], j)).into_pyarray(py)
+    };
+    let d = PyDict::new(py);
+    d.set_item("t", column(|f| f.t))?;
+    let lines: Vec<i64> = table
+        .lines
+        .iter()
+        .map(|&l| i64::try_from(l).unwrap_or(i64::MAX))
+        .collect();
+    d.set_item("line", Array1::from(lines).into_pyarray(py))?;
+    d.set_item("theta", rows(8, |f, j| f.state.theta[j]))?;
+    d.set_item("omega", rows(8, |f, j| f.state.theta_dot[j]))?;
+    d.set_item("alpha", rows(8, |f, j| f.theta_ddot[j]))?;
+    d.set_item("x_t", column(|f| f.state.x_t))?;
+    d.set_item("x_t_dot", column(|f| f.state.x_t_dot))?;
+    d.set_item("x_t_ddot", column(|f| f.x_t_ddot))?;
+    d.set_item("tau", rows(8, |f, j| f.solution.tau[j]))?;
+    d.set_item("forces", rows(18, |f, j| f.solution.forces[j]))?;
+    d.set_item("toe_force", rows(2, |f, j| f.solution.forces[j]))?;
+    d.set_item("heel_force", rows(2, |f, j| f.solution.forces[16 + j]))?;
+    Ok(d)
+}
+
+/// `checkpoints` of `inverse_forward_divergence`: non-empty, finite, > 0, increasing.
+fn check_checkpoints(py: Python<'_>, checkpoints: &[f64]) -> PyResult<()> {
+    if checkpoints.is_empty() {
+        return Err(value_error(py, "checkpoints", "need at least one time (s)"));
+    }
+    let mut prev = 0.0;
+    for (i, &t) in checkpoints.iter().enumerate() {
+        if !(t.is_finite() && t > prev) {
+            return Err(value_error(
+                py,
+                "checkpoints",
+                format!("must be finite, > 0 and increasing; got {t} at index {i}"),
+            ));
+        }
+        prev = t;
+    }
+    Ok(())
+}
+
+/// `motion=`: None → [`ReferenceMotion::single_support`]; else a dict of (8,) arrays
+/// `theta0, rate, amplitude, frequency, phase` (missing keys keep the built-in motion).
+fn reference_motion(obj: Option<&Bound<'_, PyAny>>) -> PyResult<ReferenceMotion> {
+    let mut motion = ReferenceMotion::single_support();
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(motion);
+    };
+    const KEYS: [&str; 5] = ["theta0", "rate", "amplitude", "frequency", "phase"];
+    if obj.cast::<PyMapping>().is_err() {
+        return Err(type_error(
+            "motion",
+            format!(
+                "expected a dict of (8,) arrays ({}), got {}",
+                KEYS.join(", "),
+                type_name(obj)
+            ),
+        ));
+    }
+    let m = mapping(obj, "motion")?;
+    check_keys(&m, "motion", &KEYS)?;
+    for key in KEYS {
+        if !m.contains(key)? {
+            continue;
+        }
+        let v = angles(&m.get_item(key)?, &format!("motion.{key}"))?;
+        *match key {
+            "theta0" => &mut motion.theta0,
+            "rate" => &mut motion.rate,
+            "amplitude" => &mut motion.amplitude,
+            "frequency" => &mut motion.frequency,
+            _ => &mut motion.phase,
+        } = v;
+    }
+    Ok(motion)
 }
 
 /// Leg segment parameters: None → Winter's fitted values; else a dict `{"foot": {"mass",

@@ -457,3 +457,215 @@ def test_inverse_dynamics_of_a_trajectory_matches_frame_by_frame(hu):
         hu.inverse_dynamics(CASES[2], theta, np.zeros(8), np.zeros(8), heel_force=[0, 1, 2])
     with pytest.raises(gaitdyn.GaitValueError, match=r"^x_t: must be finite, got NaN in frame 1"):
         hu.inverse_dynamics(CASES[0], thetas, np.zeros((2, 8)), np.zeros(8), x_t=[0, math.nan])
+
+
+# --- inverse dynamics from a kinematics CSV, and the inverse → forward validation ---------
+
+RATE_HZ = 200.0
+CUTOFF_HZ = 8.0
+# The smooth single-support motion of gait-core's `ReferenceMotion::single_support`:
+# θ_i(t) = θ0_i + rate_i t + A_i sin(2π f_i t + φ_i).
+REF = {
+    "theta0": np.array([math.pi, 2.3, 1.45, 1.5, 0.5 * math.pi, 1.75, 1.65, 2.67]),
+    "rate": np.array([0.0, 0.4, -1.0, -0.8, 0.0, -1.2, -2.0, -1.5]),
+    "amplitude": np.array([0.0, 0.05, 0.05, 0.05, 0.03, 0.2, 0.3, 0.2]),
+    "frequency": np.array([1.0, 1.2, 1.0, 1.0, 1.8, 1.4, 1.6, 1.5]),
+    "phase": np.array([0.0, 0.3, 0.1, 0.5, 1.0, 0.2, 0.7, 1.3]),
+}
+
+
+def _reference(t):
+    """(θ, θ̇, θ̈) of REF at times t (n,): (n, 8) each, exact."""
+    w = 2 * math.pi * REF["frequency"]
+    arg = np.outer(t, w) + REF["phase"]
+    a = REF["amplitude"]
+    return (
+        REF["theta0"] + np.outer(t, REF["rate"]) + a * np.sin(arg),
+        REF["rate"] + a * w * np.cos(arg),
+        -a * w * w * np.sin(arg),
+    )
+
+
+def _forward_run(hu, duration=0.3, substeps=10):
+    """A forward simulation, toe pinned (Hu et al. eq. (24)), by classical RK4 on
+    `accelerations` with h = 0.5 ms, sampled at 200 Hz. The moments τ(t) are the inverse
+    dynamics of REF at t (so the walker follows REF closely); returns t (n,), θ (n, 8) and
+    the τ (n, 8) that drove it at the samples."""
+    case = CASES[0]
+
+    def tau_of(t):
+        q, w, a = _reference(np.array([t]))
+        return hu.inverse_dynamics(case, q[0], w[0], a[0])["tau"]
+
+    def f(t, q, w):
+        return w, hu.accelerations(case, q, w, tau_of(t))
+
+    n = round(duration * RATE_HZ) + 1
+    h = 1.0 / (RATE_HZ * substeps)
+    q, w = _reference(np.array([0.0]))[:2]
+    q, w = q[0], w[0]
+    ts, thetas, taus = [], [], []
+    for k in range(n):
+        t = k / RATE_HZ
+        ts.append(t)
+        thetas.append(q.copy())
+        taus.append(tau_of(t))
+        for j in range(substeps):
+            s = t + j * h
+            k1q, k1w = f(s, q, w)
+            k2q, k2w = f(s + h / 2, q + h / 2 * k1q, w + h / 2 * k1w)
+            k3q, k3w = f(s + h / 2, q + h / 2 * k2q, w + h / 2 * k2w)
+            k4q, k4w = f(s + h, q + h * k3q, w + h * k3w)
+            q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+            w = w + h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w)
+    return np.array(ts), np.array(thetas), np.array(taus)
+
+
+def _kinematics_csv(t, theta, extra_header="", extra=None):
+    """CSV text: a comment line, then t (s), θ1…θ8 in degrees, an ignored column."""
+    head = "t (s)," + ",".join(f"theta{i}_deg" for i in range(1, 9)) + ",note" + extra_header
+    lines = ["# written by test_hu.py", head]
+    for k, (tk, q) in enumerate(zip(t, theta)):
+        row = f"{tk:.6f}," + ",".join(f"{v:.9f}" for v in np.degrees(q)) + ",x"
+        if extra is not None:
+            row += "," + ",".join(f"{v:.9g}" for v in extra[k])
+        lines.append(row)
+    return "\n".join(lines) + "\n"
+
+
+@pytest.fixture(scope="module")
+def forward_run(hu):
+    return _forward_run(hu)
+
+
+def test_inverse_dynamics_csv_recovers_the_moments_of_a_forward_run(hu, forward_run, tmp_path):
+    """0.3 s of a forward simulation (RK4, toe pinned) written at 200 Hz in degrees (9
+    decimals), read back, smoothed at 12 Hz, differentiated and inverted: the moments that
+    drove it come back. Tolerance, interior samples (≥ 0.08 s from the ends, clear of the
+    zero-lag filter's edge transient): 0.25 N·m worst case per joint against a peak |τ| ≈
+    224 N·m (measured 0.05 N·m: the O(Δ²) central differences and the 1e-9° rounding).
+    The cut-off is honoured: at 6 Hz the filter bites into the motion's 1–1.8 Hz content
+    and the error grows more than 10× (measured 3 N·m). The toe force carries the body."""
+    t, theta, tau = forward_run
+    path = tmp_path / "walk.csv"
+    path.write_text(_kinematics_csv(t, theta))
+    out = hu.inverse_dynamics_csv(path, cutoff_hz=12.0)
+    n = len(t)
+    assert out["t"].shape == (n,) and np.allclose(out["t"], t, atol=1e-9)
+    assert out["line"][0] == 3 and out["line"][-1] == n + 2
+    for key, shape in [("theta", (n, 8)), ("omega", (n, 8)), ("alpha", (n, 8)),
+                       ("tau", (n, 8)), ("forces", (n, 18)), ("toe_force", (n, 2)),
+                       ("heel_force", (n, 2)), ("x_t", (n,)), ("x_t_dot", (n,))]:
+        assert out[key].shape == shape, key
+    interior = (t >= 0.08) & (t <= t[-1] - 0.08)
+    err = np.abs(out["tau"][interior] - tau[interior]).max(axis=0)
+    assert np.abs(tau).max() > 200
+    assert err.max() <= 0.25, err
+    low = hu.inverse_dynamics_csv(path, cutoff_hz=6.0)
+    assert np.abs(low["tau"][interior] - tau[interior]).max() > 10 * err.max()
+    # Smoothed angles are the written ones to well under a milliradian.
+    assert np.abs(out["theta"][interior] - theta[interior]).max() < 1e-3
+    # Single support: nothing under the swing heel, the stance toe carries the weight ± the
+    # body's vertical acceleration (|Σ m ÿ| < 0.3 W over this motion).
+    assert np.array_equal(out["heel_force"], np.zeros((n, 2)))
+    assert np.array_equal(out["toe_force"], out["forces"][:, :2])
+    weight = hu.total_mass * hu.gravity
+    assert np.all(np.abs(out["toe_force"][interior, 1] / weight - 1) < 0.3)
+    # The same text through the str entry point gives the same numbers.
+    again = hu.inverse_dynamics_csv_text(path.read_text(), cutoff_hz=12.0)
+    assert np.array_equal(again["tau"], out["tau"])
+
+
+def test_inverse_dynamics_csv_heel_loads(hu, forward_run):
+    """`measured` reads F_g8 from the file (zero columns: the `free` answer exactly; a
+    given force: the heel force returned as read and the toe force short by it); the
+    friction split satisfies F_g1x = k_t F_g1y and F_g8x = k_h F_g8y (eqs. (12), (13)) and
+    its total ground force equals the free one."""
+    t, theta, _ = forward_run
+    n = len(t)
+    free = hu.inverse_dynamics_csv_text(_kinematics_csv(t, theta), cutoff_hz=CUTOFF_HZ)
+    zeros = _kinematics_csv(t, theta, ",F_g8x (N),F_g8y (N)", np.zeros((n, 2)))
+    measured = hu.inverse_dynamics_csv_text(zeros, cutoff_hz=CUTOFF_HZ, heel_load="measured")
+    assert np.array_equal(measured["tau"], free["tau"])
+    plate = np.column_stack([np.full(n, -20.0), np.full(n, 150.0)])
+    given = _kinematics_csv(t, theta, ",F_g8x,F_g8y", plate)
+    loaded = hu.inverse_dynamics_csv_text(given, cutoff_hz=CUTOFF_HZ, heel_load="measured")
+    assert np.allclose(loaded["heel_force"], plate, rtol=0, atol=1e-6)
+    total = loaded["toe_force"] + loaded["heel_force"]
+    assert np.allclose(total, free["toe_force"], rtol=0, atol=1e-6)
+    k_t, k_h = 0.3, -0.4
+    split = hu.inverse_dynamics_csv_text(
+        _kinematics_csv(t, theta), cutoff_hz=CUTOFF_HZ, heel_load={"toe": k_t, "heel": k_h}
+    )
+    toe, heel = split["toe_force"], split["heel_force"]
+    assert np.allclose(toe[:, 0], k_t * toe[:, 1], rtol=0, atol=1e-6)
+    assert np.allclose(heel[:, 0], k_h * heel[:, 1], rtol=0, atol=1e-6)
+    assert np.allclose(toe + heel, free["toe_force"], rtol=0, atol=1e-6)
+
+
+def test_inverse_dynamics_csv_errors_name_file_line_and_column(hu, forward_run, tmp_path):
+    t, theta, _ = forward_run
+    text = _kinematics_csv(t[:20], theta[:20])
+    lines = text.splitlines()
+    # Line 7 of the file (a comment, the header, then samples from line 3).
+    cells = lines[6].split(",")
+    cells[3] = "x"
+    lines[6] = ",".join(cells)
+    path = tmp_path / "walk.csv"
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(gaitdyn.GaitValueError) as e:
+        hu.inverse_dynamics_csv(path, cutoff_hz=CUTOFF_HZ)
+    assert str(e.value) == f'{path}:7:theta3_deg: not a number: "x"'
+    assert isinstance(e.value, ValueError) and isinstance(e.value, gaitdyn.GaitError)
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^<string>:2:theta5: missing column"):
+        hu.inverse_dynamics_csv_text(text.replace("theta5_deg", "theta_5"), cutoff_hz=8.0)
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^a\.csv:2:t \(ms\): unknown unit `ms`"):
+        hu.inverse_dynamics_csv_text(text.replace("t (s)", "t (ms)"), cutoff_hz=8.0,
+                                     file_label="a.csv")
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^<string>:1:F_g8x: missing column"):
+        hu.inverse_dynamics_csv_text(text, cutoff_hz=8.0, heel_load="measured")
+    with pytest.raises(gaitdyn.GaitValueError, match="cutoff"):
+        hu.inverse_dynamics_csv_text(text, cutoff_hz=150.0)  # above f_s / 2 = 100 Hz
+    with pytest.raises(gaitdyn.GaitOSError) as e:
+        hu.inverse_dynamics_csv(tmp_path / "missing.csv", cutoff_hz=8.0)
+    assert isinstance(e.value, OSError) and e.value.filename == str(tmp_path / "missing.csv")
+    with pytest.raises(gaitdyn.GaitValueError, match=r'^heel_load: unknown heel load "plate"'):
+        hu.inverse_dynamics_csv_text(text, cutoff_hz=8.0, heel_load="plate")
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^heel_load: missing `heel`"):
+        hu.inverse_dynamics_csv_text(text, cutoff_hz=8.0, heel_load={"toe": 0.3})
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^friction: toe and heel ratios"):
+        hu.inverse_dynamics_csv_text(text, cutoff_hz=8.0, heel_load={"toe": 0.3, "heel": 0.3})
+    with pytest.raises(TypeError, match=r"^heel_load: expected"):
+        hu.inverse_dynamics_csv_text(text, cutoff_hz=8.0, heel_load=3)
+    with pytest.raises(TypeError, match=r"^cutoff_hz: expected a real number"):
+        hu.inverse_dynamics_csv_text(text, cutoff_hz="8")
+    with pytest.raises(TypeError):
+        hu.inverse_dynamics_csv_text(text)  # cutoff_hz is required
+
+
+def test_inverse_forward_divergence_grows_with_gravity(hu):
+    """Hu et al. Sect. V, as gait-core's tests/hu_winter.rs: at g = 0 the forward run of the
+    inverse moments stays on the reference (< 1e-6 rad); at g = 9.8 the inverted pendulum
+    amplifies the difference more than 1e3× from 0.1 s to 0.3 s. The default gravity is the
+    model's, the default motion REF."""
+    cps = [0.1, 0.2, 0.3]
+    d0 = hu.inverse_forward_divergence(cps, gravity=0.0, rtol=1e-11, atol=1e-13)
+    d98 = hu.inverse_forward_divergence(cps, gravity=9.8, rtol=1e-11, atol=1e-13)
+    assert d0.shape == (3,) and np.all(d0 < 1e-6), d0
+    assert d98[2] > 1e-3 and d98[2] > 1e3 * d98[0], d98
+    default = hu.inverse_forward_divergence([0.1])
+    same = hu.inverse_forward_divergence([0.1], gravity=hu.gravity, motion=REF)
+    assert np.array_equal(default, same) and default[0] < 1e-3
+    # A motion that stands still needs no prediction: zero amplitude and rate, g = 0.
+    still = {"amplitude": np.zeros(8), "rate": np.zeros(8)}
+    assert hu.inverse_forward_divergence([0.1], gravity=0.0, motion=still)[0] < 1e-9
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^checkpoints: must be finite, > 0"):
+        hu.inverse_forward_divergence([0.2, 0.1])
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^checkpoints: need at least one"):
+        hu.inverse_forward_divergence([])
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^sample_dt: must be > 0"):
+        hu.inverse_forward_divergence([0.1], sample_dt=0.0)
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^motion\.speed: unknown field"):
+        hu.inverse_forward_divergence([0.1], motion={"speed": 1.0})
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^motion\.rate: expected shape \(8,\)"):
+        hu.inverse_forward_divergence([0.1], motion={"rate": np.zeros(7)})

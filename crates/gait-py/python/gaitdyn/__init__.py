@@ -43,6 +43,18 @@ True
 >>> hu.simulate("single_support_toe_fixed", q, np.zeros(8), t_end=0.05).status
 'end_time'
 
+Measured kinematics (a CSV of ``t``, ``theta1`` … ``theta8``) give the moments, and the
+paper's inverse → forward check gives the divergence (rad) at chosen times:
+
+>>> rows = ["t,theta1,theta2,theta3,theta4,theta5,theta6,theta7,theta8"]
+>>> rows += [f"{0.01 * k},3.14159,2.3,1.45,1.5,1.5708,1.75,1.65,2.67" for k in range(20)]
+>>> inv = hu.inverse_dynamics_csv_text("\\n".join(rows), cutoff_hz=6.0)  # or _csv(path, ...)
+>>> inv["tau"].shape, bool(np.allclose(inv["tau"][0], hu.inverse_dynamics(
+...     "single_support_toe_fixed", q, np.zeros(8), np.zeros(8))["tau"], atol=1e-6))
+((20, 8), True)
+>>> bool(hu.inverse_forward_divergence([0.1], gravity=0.0)[0] < 1e-6)
+True
+
 Plots (``gaitdyn.plot``, needs the ``plot`` extra) and a command line (``python -m gaitdyn
 --help``) sit on top.
 """

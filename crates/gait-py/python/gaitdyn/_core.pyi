@@ -425,6 +425,24 @@ class _HuInverse(TypedDict):
     toe_force: _FloatArray  # (2,) or (n, 2) N
     heel_force: _FloatArray  # (2,) or (n, 2) N
 
+class _HuInverseCsv(TypedDict):
+    t: _FloatArray  # (n,) s
+    line: _IntArray  # (n,) 1-based CSV line of each sample
+    theta: _FloatArray  # (n, 8) rad, smoothed
+    omega: _FloatArray  # (n, 8) rad/s
+    alpha: _FloatArray  # (n, 8) rad/s²
+    x_t: _FloatArray  # (n,) m
+    x_t_dot: _FloatArray  # (n,) m/s
+    x_t_ddot: _FloatArray  # (n,) m/s²
+    tau: _FloatArray  # (n, 8) N·m, TORQUES order
+    forces: _FloatArray  # (n, 18) N, FORCES order
+    toe_force: _FloatArray  # (n, 2) N, ground on the stance toe
+    heel_force: _FloatArray  # (n, 2) N, ground on the swing heel
+
+# "free" / None (single support, F_g8 = 0), "measured" (the F_g8x, F_g8y columns) or
+# {"toe": k_t, "heel": k_h} (both contacts sliding, Hu et al. eqs. (12), (13)).
+_HeelLoad: TypeAlias = Literal["free", "measured"] | Mapping[str, float] | None
+
 class _HuEnergy(TypedDict):
     kinetic: float
     potential: float
@@ -521,6 +539,40 @@ class HuLinAbelAllaire:
     ) -> _HuInverse:
         """τ and F for θ̈ = ``alpha``; ``heel_force`` (2,) N is required in double support.
         (n, 8) kinematics (x_t… (n,), heel_force (n, 2)) give (n, 8), (n, 18), (n, 2)."""
+    def inverse_dynamics_csv(
+        self,
+        path: str | PathLike[str],
+        *,
+        cutoff_hz: float,
+        heel_load: _HeelLoad = None,
+    ) -> _HuInverseCsv:
+        """Inverse dynamics of every sample of a kinematics CSV (``t``, ``theta1`` …
+        ``theta8`` in rad or deg, optional ``x_t``, ``F_g8x``, ``F_g8y``): Butterworth
+        zero-lag smoothing at ``cutoff_hz``, central differences, then τ and F. Bad files
+        raise GaitValueError naming file:line:column."""
+    def inverse_dynamics_csv_text(
+        self,
+        text: str,
+        *,
+        cutoff_hz: float,
+        heel_load: _HeelLoad = None,
+        file_label: str = "<string>",
+    ) -> _HuInverseCsv:
+        """As ``inverse_dynamics_csv``, from CSV text named ``file_label`` in errors."""
+    def inverse_forward_divergence(
+        self,
+        checkpoints: _ArrayLike,
+        *,
+        gravity: float | None = None,
+        sample_dt: float | None = None,
+        rtol: float | None = None,
+        atol: float | None = None,
+        motion: Mapping[str, _ArrayLike] | None = None,
+    ) -> _FloatArray:
+        """Hu et al. Sect. V: max_i |θ_i − θ_ref,i| (rad) at each checkpoint (s) when the
+        inverse moments of a smooth single-support motion are fed forward. Defaults: the
+        model's gravity, sample_dt 1e-3 s, rtol 1e-10, atol 1e-12, the built-in motion
+        (``motion``: theta0, rate, amplitude, frequency, phase, each (8,))."""
     def energy(
         self,
         theta: _ArrayLike,
