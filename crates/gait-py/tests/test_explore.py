@@ -288,9 +288,9 @@ def test_csv_download(server, tmp_path, default):
     assert "attachment" in headers["Content-Disposition"]
     lines = body.decode().splitlines()
     assert lines[0].startswith("t_s,phase,theta1_rad")
-    assert len(lines) - 1 > len(default["frames"]["t"])  # every recorded sample
     t_last = float(lines[-1].split(",")[0])
     _, p = post(server, {"perturbations": [LA_P1_PLUS_20]})
+    assert len(lines) - 1 >= len(p["frames"]["t"])  # every recorded sample, not the frames
     assert t_last == pytest.approx(p["summary"]["step_time"], abs=1e-9)
 
 
@@ -329,8 +329,8 @@ def test_simulations_run_in_workers_and_do_not_block(server):
     with concurrent.futures.ThreadPoolExecutor(6) as ex:
         results = list(ex.map(lambda b: post(server, b), bodies))
     assert all(code == 200 for code, _ in results)
-    lhs = [p["summary"]["t_LHS"] for _, p in results]
-    assert len(set(lhs)) == len(lhs)
+    ends = [p["summary"]["step_time"] for _, p in results]  # t_LHS is None for a fall
+    assert len(set(ends)) == len(ends)
 
 
 def test_simulation_is_fast(server):

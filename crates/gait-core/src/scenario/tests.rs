@@ -44,8 +44,12 @@ fn default_completes_a_step_with_all_events_in_order() {
     );
 }
 
+/// Paper: "the left ankle moment is increased by 20 % in Phase 1 … left-heel-strike occurs
+/// quite early, at 0.45 s … a shorter time to complete the step and a shorter step size", then
+/// a fall. Here: LHS earlier than the default's and a step forward that is shorter
+/// (0 < step length < the default's).
 #[test]
-#[ignore = "does not hold for the shipped default: +20 % M_la in Phase 1 falls (hip low) at 0.581 s after LTO, RFF, RHO, later than the default LHS at 0.557 s (+1 … +8 % do give an earlier LHS and a shorter step; +15 … +28 % all fall: README, docs/make_sweep_figure.py)"]
+#[ignore = "does not hold for the shipped default: with M_la × 1.2 in Phase 1 the swing heel touches the floor behind the stance foot at 0.163 s (step length −0.188 m), a stumble rather than a short step; only −3 … +5 % complete a forward step (README, docs/make_sweep_figure.py)"]
 fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     let sc = Scenario::normal_walking().unwrap();
     let base = run(&sc);
@@ -57,16 +61,15 @@ fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     };
     assert_eq!(p, "left_ankle:phase1:+20%".parse::<Perturbation>().unwrap());
     let pert = run(&sc.with_schedule(sc.schedule.clone().perturbed(vec![p]).unwrap()));
-    let t0 = base
-        .event_time(EventKind::LeftHeelStrike)
-        .expect("default LHS");
-    // Paper: LHS at ≈ 0.45 s instead of 0.55 s. Here: earlier LHS, or the step ends earlier.
+    let t0 = event(&base, EventKind::LeftHeelStrike);
     let t1 = pert
         .event_time(EventKind::LeftHeelStrike)
-        .unwrap_or(pert.step_time);
+        .unwrap_or(f64::INFINITY);
     assert!(
-        t1 < t0,
-        "default {t0} s, perturbed {t1} s\n{}",
+        t1 < t0 && pert.step_length > 0.0 && pert.step_length < base.step_length,
+        "default LHS {t0} s, {} m; perturbed LHS {t1} s, {} m\n{}",
+        base.step_length,
+        pert.step_length,
         pert.event_table()
     );
 }
@@ -246,9 +249,10 @@ fn winter_sign_convention_static_check() {
 }
 
 /// The shipped step walks: with the folded-leg fall check on it completes with no contact
-/// diagnostic, the hip stays above 0.8 m (0.924 m measured), every knee
-/// bends between −0.15 and 1.3 rad, and the state at LHS matches the mirrored initial state
-/// to RMS 3.49° and 51.4°/s (asserted < 4° and < 60°/s).
+/// diagnostic, the hip stays above 0.8 m (0.915 m measured), every knee
+/// bends between −0.15 and 1.3 rad, every ankle stays within 40° of its angle at heel
+/// strike, and the state at LHS matches the mirrored initial state
+/// to RMS 2.30° and 51.1°/s (asserted < 4° and < 60°/s).
 #[test]
 fn default_walks_upright_and_nearly_periodic() {
     let mut sc = Scenario::normal_walking().unwrap();
@@ -263,6 +267,11 @@ fn default_walks_upright_and_nearly_periodic() {
         s.event_table()
     );
     let mut hip_min = f64::INFINITY;
+    let q0 = sc.initial.theta;
+    let ankle_start = [
+        q0[1] - (q0[0] - sc.params.beta),
+        q0[5] - (q0[6] - sc.params.alpha),
+    ];
     for smp in &r.trajectory.samples {
         let q: crate::onyshko_winter::Q = smp.y.fixed_rows::<7>(0).into_owned();
         hip_min = hip_min.min(
@@ -279,6 +288,25 @@ fn default_walks_upright_and_nearly_periodic() {
             assert!(
                 (-0.15..1.3).contains(&knee),
                 "knee {knee} rad at t {}",
+                smp.t
+            );
+        }
+        // Ankles: the shank's angle to the foot (its rotation from flat), within 40° of the
+        // angle at heel strike (Winter's ankle moves through ≈ 30° in a stride).
+        let p = &sc.params;
+        let foot_r = q[0]
+            - if smp.phase == Phase::ToePivot {
+                p.alpha
+            } else {
+                p.beta
+            };
+        let ankles = [q[1] - foot_r, q[5] - (q[6] - p.alpha)];
+        for (ankle, start) in ankles.iter().zip(ankle_start) {
+            assert!(
+                (ankle - start).abs() < 40f64.to_radians(),
+                "ankle {:.1}° vs {:.1}° at heel strike, t {}",
+                ankle.to_degrees(),
+                start.to_degrees(),
                 smp.t
             );
         }
