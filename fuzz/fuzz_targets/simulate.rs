@@ -123,14 +123,14 @@ fn reference() -> &'static Reference {
     })
 }
 
-/// Known simulator issue (reported, not fixed here; reproducer
-/// `regressions/simulate/stale-final-sample-after-abort`): when a phase ends with an error
-/// from the integration (event chattering, the wall-clock budget, an error in the right-hand
-/// side), `simulate` reports the phase's start as the final time and state and appends that
-/// start as a last sample, behind the samples already recorded in the phase. While true, that
-/// one last sample of an `Aborted`/`Diverged` result is left out of the time-order check; set
-/// to false once the simulator is fixed and replay `regressions/simulate/`.
-const TOLERATE_STALE_FINAL_SAMPLE: bool = true;
+/// A simulator issue this target found (reproducer
+/// `regressions/simulate/stale-final-sample-after-abort`), now fixed in `simulator.rs`: when a
+/// phase ended with an error from the integration (event chattering, the wall-clock budget,
+/// an error in the right-hand side), `simulate` reported the phase's start as the final time
+/// and state and appended it as a last sample behind those already recorded. Kept as a
+/// switch (false: the time-order check is strict) so the exemption can be restored to
+/// reproduce the old behaviour's report.
+const TOLERATE_STALE_FINAL_SAMPLE: bool = false;
 
 /// Bit-for-bit equality of two results (`f64` compared by bits, so NaN = NaN).
 fn bitwise_equal(a: &SimResult, b: &SimResult) -> bool {

@@ -103,6 +103,8 @@ impl NormalWalkingBuild {
         let mut config = PhasedConfig {
             // The tracking's blend starts from the initial state: keep it fixed.
             omega_components: vec![],
+            // A floor that pulls (or a swing toe through it) costs as much as a missing event.
+            w_contact: 100.0,
             runs: vec![CmaOptions {
                 sigma0: 0.5,
                 lambda: 24,

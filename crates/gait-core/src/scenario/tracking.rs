@@ -50,10 +50,16 @@ pub struct TrackingConfig {
     pub kd: [f64; N_MOMENTS],
     /// Blend time τ from the initial state onto Winter's reference (s).
     pub blend: f64,
+    /// Factor on the right leg's gains (ankle, knee, hip) in Phase 1. Both feet are pinned
+    /// and the hips joined by the stiff spring, so six stiff PD loops over-constrain the
+    /// closed chain: fighting the closure stretches the spring and pulls the right heel off
+    /// the floor. A compliant right leg lets the spring carry the load transfer.
+    pub double_support_right_gain: f64,
 }
 
 impl Default for TrackingConfig {
-    /// Stiff enough to hold the stance leg and HAT (≈ 300 N·m/rad), softer on the swing leg;
+    /// Stiff enough to hold the stance leg and HAT (≈ 300 N·m/rad), softer on the swing leg
+    /// and on the right leg in double support;
     /// lightly damped: with 20 N·m·s/rad the light feet get modes of a few ms that a history
     /// sampled every 0.5–1 ms does not carry into the open-loop playback.
     fn default() -> Self {
@@ -62,6 +68,9 @@ impl Default for TrackingConfig {
             kp: [300.0, 300.0, 300.0, 300.0, 100.0, 100.0],
             kd: [6.0, 6.0, 6.0, 6.0, 2.0, 2.0],
             blend: 0.1,
+            // 1 pulls the right heel off the floor (−480 N) through Phase 1; 0.3 and 0.2
+            // tune worse (RHO at 78 %, a pulling floor after LTO); 0.05 worse timing.
+            double_support_right_gain: 0.1,
         }
     }
 }
@@ -157,7 +166,12 @@ impl MomentFeedback for WinterTracking {
             let (distal, proximal) = JOINTS[j];
             let error = (r[distal] - r[proximal]) - (q[distal] - q[proximal]);
             let rate_error = (rd[distal] - rd[proximal]) - (qd[distal] - qd[proximal]);
-            c.kp[j] * error + c.kd[j] * rate_error
+            let gain = if phase == Phase::DoubleSupport && j < 3 {
+                c.double_support_right_gain
+            } else {
+                1.0
+            };
+            gain * (c.kp[j] * error + c.kd[j] * rate_error)
         })
     }
 }

@@ -9,7 +9,8 @@ use super::trajectory::{EventRecord, Sample, SimResult, Status, Summary, Traject
 use super::transitions;
 use crate::error::{GaitError, Result};
 use crate::integrate::{
-    integrate_to, Dopri5, Euler, Integrator, Progress, Rk4, RootOptions, StepOutcome, Stop,
+    integrate_to, Dopri5, Euler, EventFunction, Integrator, Progress, Rk4, RootOptions,
+    StepOutcome, Stop,
 };
 use crate::onyshko_winter::{OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::MomentSchedule;
@@ -164,6 +165,23 @@ fn run<I: Integrator<NY>>(
             _ => 0,
         };
         let mut diagnostics: Vec<(EventKind, f64)> = Vec::new();
+        // A right-foot pin already pulling when the phase starts has no crossing to locate:
+        // report it at once. (Not the swing-toe diagnostic: at LTO the re-rooted left chain
+        // moves the toe by the ≈ mm spring deflection, which is not a scuff.)
+        for w in watch
+            .iter_mut()
+            .filter(|w| w.g.kind == EventKind::RightReactionNegative)
+        {
+            if w.g.value(t, &y, &mut sys).is_ok_and(|g| g < -1e-6) {
+                if w.terminal {
+                    events.push(record(w.g.kind, t, phase, phase));
+                    break 'outer Status::Fell {
+                        reason: format!("{} at t = {t:.6} s", w.g.kind.name()),
+                    };
+                }
+                diagnostics.push((w.g.kind, t));
+            }
+        }
         let events_so_far = events.len();
         let finish = integrate_to(
             integ,
@@ -232,20 +250,23 @@ fn run<I: Integrator<NY>>(
         }
         let finish = match finish {
             Ok(f) => f,
-            Err(_) if chattering => {
-                break 'outer Status::Aborted {
-                    reason: format!(
-                        "event chattering: more than {} events by t = {:.6} s",
-                        options.max_events,
-                        integ.t()
-                    ),
-                }
-            }
-            Err(GaitError::Aborted { reason }) => break 'outer Status::Aborted { reason },
             Err(e) => {
-                break 'outer Status::Diverged {
-                    reason: e.to_string(),
-                }
+                // End where the integrator stopped (its last accepted step), not at the
+                // phase's start: the summary and the last sample describe that state.
+                t = integ.t();
+                y = *integ.y();
+                break 'outer match e {
+                    _ if chattering => Status::Aborted {
+                        reason: format!(
+                            "event chattering: more than {} events by t = {t:.6} s",
+                            options.max_events
+                        ),
+                    },
+                    GaitError::Aborted { reason } => Status::Aborted { reason },
+                    e => Status::Diverged {
+                        reason: e.to_string(),
+                    },
+                };
             }
         };
         t = finish.t;

@@ -492,3 +492,33 @@ fn next_step_is_a_consistent_double_support_state() {
     assert_eq!(start2.theta, <[f64; 7]>::from(q));
     assert_eq!(w.start_changes().len(), 1);
 }
+
+/// A step aborted mid-phase (event chattering here; the wall-clock budget and a failing
+/// right-hand side take the same path) reports the state where the integrator stopped: its
+/// step time is the time in the reason, and the recorded samples stay in time order. (Found
+/// by the `simulate` fuzz target: the summary used to describe the phase's start.)
+#[test]
+fn an_aborted_step_reports_where_it_stopped() {
+    let (model, schedule, init) = synthetic_step();
+    let options = SimOptions {
+        max_events: 1,
+        recording: Recording::Steps,
+        ..SimOptions::default()
+    };
+    let result = simulate(&model, &schedule, &init, &options).unwrap();
+    let Status::Aborted { reason } = &result.summary.status else {
+        panic!("{:?}", result.summary.status)
+    };
+    let samples = &result.trajectory.samples;
+    let last = samples.last().unwrap();
+    assert!(result.summary.step_time > 0.0, "{reason}");
+    assert_eq!(last.t, init.t0 + result.summary.step_time);
+    assert!(
+        reason.contains(&format!("{:.6}", last.t)),
+        "{reason} vs t {}",
+        last.t
+    );
+    assert!(samples.windows(2).all(|w| w[0].t <= w[1].t));
+    let y_last: [f64; 7] = std::array::from_fn(|i| last.y[i]);
+    assert_eq!(result.summary.final_theta, y_last);
+}
