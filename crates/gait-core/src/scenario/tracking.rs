@@ -311,7 +311,7 @@ mod tests {
     /// The moments the shipped closed-loop step applied, sampled on the dense output every
     /// [`TABLE_DT`] and played back open loop (cubic splines), give the same step: events
     /// within 0.1 ms and angles within 1e-3 rad through RHO. (Cubic-spline error at 0.5 ms
-    /// is ~1e-6 N·m; the open-loop chain amplifies it ~1e2 over Phases 1–3: ≈ 2e-4 rad seen.)
+    /// is ~1e-6 N·m; the open-loop chain amplifies it ~1e2 over Phases 1–3.)
     #[test]
     fn applied_moments_replay_the_closed_loop_step_open_loop() {
         let build = NormalWalkingBuild::new(winter()).unwrap();
