@@ -63,8 +63,10 @@ impl Walk {
 }
 
 /// Simulate up to `steps` steps from `initial` (Phase 1) under `schedule`, stopping at the
-/// first step that does not complete. Bad options or inputs are an `Err`; what happens to
-/// the body is each step's status.
+/// first step that does not complete, or that completes with LHS outside Phase 4 (the heel
+/// strike map is written in Phase 4's coordinates; a heel striking while the right foot is
+/// still flat or on its heel ends the walk there). Bad options or inputs are an `Err`; what
+/// happens to the body is each step's status.
 pub fn walk(
     model: &OnyshkoWinter,
     schedule: &MomentSchedule,
