@@ -24,13 +24,13 @@
 //!
 //! | ow | segment | hu | segment | geometry (ow Table A1 symbols) |
 //! |---|---|---|---|---|
-//! | θ1 (toe → ankle, Phase 4) | right foot | θ[0] = θ[1] | toe, hindfoot | toe tip at the pivot; ankle 2A from the toe; CG at A |
-//! | θ2 | right shank | θ[2] | stance shank | length D + E, CG D from the ankle |
-//! | θ3 | right thigh | θ[3] | stance thigh | length F + G, CG F from the knee |
-//! | θ4 | HAT | θ[4] | HAT | CG H from the hip (the HAT length is set to H: only its CG enters) |
-//! | θ5 | left thigh | θ[5] | swing thigh | CG G below the hip, F above the knee |
-//! | θ6 | left shank | θ[6] | swing shank | CG E below the knee, D above the ankle |
-//! | θ7 | left foot (toe → ankle) | θ[7] | swing foot (MTP → ankle) | length 2A, CG A from the ankle; the ow left toe is the hu swing MTP |
+//! | θ1 (toe → ankle, Phase 4) | right foot | θ\[0\] = θ\[1\] | toe, hindfoot | toe tip at the pivot; ankle 2A from the toe; CG at A |
+//! | θ2 | right shank | θ\[2\] | stance shank | length D + E, CG D from the ankle |
+//! | θ3 | right thigh | θ\[3\] | stance thigh | length F + G, CG F from the knee |
+//! | θ4 | HAT | θ\[4\] | HAT | CG H from the hip (the HAT length is set to H: only its CG enters) |
+//! | θ5 | left thigh | θ\[5\] | swing thigh | CG G below the hip, F above the knee |
+//! | θ6 | left shank | θ\[6\] | swing shank | CG E below the knee, D above the ankle |
+//! | θ7 | left foot (toe → ankle) | θ\[7\] | swing foot (MTP → ankle) | length 2A, CG A from the ankle; the ow left toe is the hu swing MTP |
 //!
 //! The right foot (m_f, I_f, CG midway toe–ankle) is split into a toe and a hindfoot with the
 //! same total mass, CG and inertia about the CG (so the locked pair *is* the ow foot):
@@ -54,12 +54,12 @@
 //!
 //! | ow | on (+, −) | hu | on (+, −) | map |
 //! |---|---|---|---|---|
-//! | M_ra | foot, shank | τ_32 = τ[2] | hindfoot, shank | τ[2] = M_ra |
-//! | M_rk | shank, thigh | τ_43 = τ[3] | shank, thigh | τ[3] = M_rk |
-//! | M_rh | thigh, HAT | τ_54 = τ[4] | thigh, HAT | τ[4] = M_rh |
-//! | M_lh | left thigh, HAT | τ_65 = τ[5] | HAT, swing thigh | τ[5] = −M_lh |
-//! | M_lk | left shank, left thigh | τ_76 = τ[6] | swing thigh, swing shank | τ[6] = −M_lk |
-//! | M_la | left foot, left shank | τ_87 = τ[7] | swing shank, swing foot | τ[7] = −M_la |
+//! | M_ra | foot, shank | τ_32 = τ\[2\] | hindfoot, shank | τ\[2\] = M_ra |
+//! | M_rk | shank, thigh | τ_43 = τ\[3\] | shank, thigh | τ\[3\] = M_rk |
+//! | M_rh | thigh, HAT | τ_54 = τ\[4\] | thigh, HAT | τ\[4\] = M_rh |
+//! | M_lh | left thigh, HAT | τ_65 = τ\[5\] | HAT, swing thigh | τ\[5\] = −M_lh |
+//! | M_lk | left shank, left thigh | τ_76 = τ\[6\] | swing thigh, swing shank | τ\[6\] = −M_lk |
+//! | M_la | left foot, left shank | τ_87 = τ\[7\] | swing shank, swing foot | τ\[7\] = −M_la |
 //!
 //! τ_0 = 0 (the ow toe is a frictionless pin, no distributed toe load) and τ_21 = λ, the lock.
 
@@ -167,13 +167,13 @@ pub fn body_from_onyshko_winter(p: &Params) -> Result<BodyParams> {
 }
 
 /// Nine-segment angles (or rates, accelerations) from Phase 4 seven-segment ones:
-/// θ[0] = θ[1] = θ1, θ[k+1] = θ_{k+1} for k = 1…6 (module table).
+/// θ\[0\] = θ\[1\] = θ1, θ[k+1] = θ_{k+1} for k = 1…6 (module table).
 pub fn angles_from_seven(q: &Q) -> Angles {
     Angles::from_fn(|i, _| if i == 0 { q[0] } else { q[i - 1] })
 }
 
-/// Seven-segment angles from nine-segment ones with the toe locked: θ1 = θ[1] (the hindfoot;
-/// θ[0] is equal to it on the locked configuration).
+/// Seven-segment angles from nine-segment ones with the toe locked: θ1 = θ\[1\] (the hindfoot;
+/// θ\[0\] is equal to it on the locked configuration).
 pub fn angles_to_seven(theta: &Angles) -> Q {
     Q::from_fn(|i, _| theta[i + 1])
 }

@@ -52,7 +52,7 @@ pub const JOINTS: [(usize, usize); N_MOMENTS] = [
 /// Energy of the model (J).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct Energy {
-    /// Kinetic energy ½ θ̇ᵀ[a_ij]θ̇.
+    /// Kinetic energy `½ θ̇ᵀ[a_ij]θ̇`.
     pub kinetic: f64,
     /// Gravitational potential energy Σ m g y (floor y = 0).
     pub gravitational: f64,

@@ -455,7 +455,7 @@ impl PhasedProblem {
     }
 
     /// The feedback as the simulator takes it.
-    fn feedback(&self) -> Option<&dyn MomentFeedback> {
+    fn feedback_dyn(&self) -> Option<&dyn MomentFeedback> {
         self.feedback.as_ref().map(|f| f as &dyn MomentFeedback)
     }
 
@@ -471,7 +471,7 @@ impl PhasedProblem {
                 dt: self.config.track_dt,
             };
         }
-        let r = simulate_with_feedback(&self.model, &schedule, self.feedback(), &initial, &o)?;
+        let r = simulate_with_feedback(&self.model, &schedule, self.feedback_dyn(), &initial, &o)?;
         let track = self.tracking(&r.trajectory);
         let mut e = self.score(x, &initial, r.summary);
         e.track = track;
@@ -487,7 +487,7 @@ impl PhasedProblem {
                 o.fall = self.config.options.fall;
                 o.recording = Recording::None;
                 let ok =
-                    simulate_with_feedback(&self.model, &schedule, self.feedback(), &initial, &o)
+                    simulate_with_feedback(&self.model, &schedule, self.feedback_dyn(), &initial, &o)
                         .is_ok_and(|r| r.summary.status == Status::Completed);
                 if !ok {
                     e.robust += self.config.w_missing;

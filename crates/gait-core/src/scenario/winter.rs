@@ -26,7 +26,7 @@
 //! the foot's rotation from flat (toe-up positive). Since the foot is rigid, φ is Winter's foot
 //! angle minus its value with the foot flat; the "flat" value is the mean A.3 foot angle over
 //! the mid-stance frames where the right foot is nearly still (|ω_foot| < 0.5 rad/s, frames
-//! between HCR and TOR), [`foot_flat_angle`]: 149.1° for this trial.
+//! between HCR and TOR), [`WinterData::foot_flat_angle`]: 149.1° for this trial.
 //!
 //! # Scaling to the model's body
 //! Winter's subject has 56.7 kg; Table A1's body 79.9 kg, and its legs (shank 0.435 m, thigh

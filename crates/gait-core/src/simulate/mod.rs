@@ -13,7 +13,7 @@
 //! * [`simulator`]: the loop.
 //! * [`trajectory`]: samples, derived quantities, CSV and the summary.
 //! * [`consistency`]: making measured initial conditions consistent with double support.
-//! * [`walk`]: several steps in a row (heel-strike impact, left/right swap).
+//! * [`walk`](mod@walk): several steps in a row (heel-strike impact, left/right swap).
 
 pub mod consistency;
 pub mod events;
