@@ -486,9 +486,14 @@ impl PhasedProblem {
                 };
                 o.fall = self.config.options.fall;
                 o.recording = Recording::None;
-                let ok =
-                    simulate_with_feedback(&self.model, &schedule, self.feedback_dyn(), &initial, &o)
-                        .is_ok_and(|r| r.summary.status == Status::Completed);
+                let ok = simulate_with_feedback(
+                    &self.model,
+                    &schedule,
+                    self.feedback_dyn(),
+                    &initial,
+                    &o,
+                )
+                .is_ok_and(|r| r.summary.status == Status::Completed);
                 if !ok {
                     e.robust += self.config.w_missing;
                 }
