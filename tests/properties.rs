@@ -350,9 +350,8 @@ fn run_variant(i: u64) -> Row {
     }
 }
 
-/// The sweep on all cores, in fixed chunks so rows keep input order.
-fn sweep(n: u64) -> Vec<Row> {
-    let threads = std::thread::available_parallelism().map_or(2, |n| n.get()) as u64;
+/// The sweep on `threads` threads, in fixed chunks so rows keep input order.
+fn sweep(n: u64, threads: u64) -> Vec<Row> {
     let chunk = n.div_ceil(threads);
     std::thread::scope(|scope| {
         let handles: Vec<_> = (0..threads)
@@ -375,7 +374,7 @@ fn sweep(n: u64) -> Vec<Row> {
 fn sweep_of_10_000_perturbed_steps_reports_every_failure() {
     const N: u64 = 10_000;
     let t0 = std::time::Instant::now();
-    let rows = sweep(N);
+    let rows = sweep(N, 2);
     let first = t0.elapsed();
     assert_eq!(rows.len(), N as usize);
     let mut counts: std::collections::BTreeMap<(Flavour, &str), usize> = Default::default();
@@ -401,6 +400,8 @@ fn sweep_of_10_000_perturbed_steps_reports_every_failure() {
             .all(|r| r.status != "completed"),
         "{counts:?}"
     );
-    let again = sweep(N);
+    let again = sweep(N, 2);
     assert!(rows == again, "the sweep is not reproducible");
+    let one_thread = sweep(N, 1);
+    assert!(rows == one_thread, "1 and 2 threads differ");
 }
