@@ -240,6 +240,27 @@ impl ForwardSolution {
 }
 
 impl RawModel {
+    /// The eliminated system's inertia, shared by the contact cases and the impact map:
+    /// `A = [X2 | E]` (16 × 9: CG accelerations per θ̈ and ẍ_t), `M A`, and
+    /// `H = Aᵀ M A + diag(I, 0)`.
+    pub(crate) fn eliminated_inertia(
+        &self,
+        x2: &Matrix<16, 8>,
+    ) -> (Matrix<16, 9>, Matrix<16, 9>, Matrix<9, 9>) {
+        let mut a = Matrix::<16, 9>::zeros();
+        a.fixed_columns_mut::<8>(0).copy_from(x2);
+        a.set_column(8, self.e());
+        let mut ma = a;
+        for (r, m) in self.mass_diagonal().iter().enumerate() {
+            ma.row_mut(r).scale_mut(*m);
+        }
+        let mut h = a.transpose() * ma;
+        for i in 0..8 {
+            h[(i, i)] += self.inertias()[i];
+        }
+        (a, ma, h)
+    }
+
     /// Forward dynamics of one contact case: q̈ and all forces from (θ, θ̇, x_t, ẋ_t) and τ.
     /// Allocation-free; one 11×11 LU.
     ///
@@ -280,17 +301,7 @@ impl RawModel {
         let x4 = self.x4(theta);
 
         // A = [X2 | E], H = Aᵀ M A + diag(I, 0), rhs = −Aᵀ (M X1 θ̇² + G) + [B τ; 0].
-        let mut a = Matrix::<16, 9>::zeros();
-        a.fixed_columns_mut::<8>(0).copy_from(&x2);
-        a.set_column(8, self.e());
-        let mut ma = a;
-        for (r, m) in self.mass_diagonal().iter().enumerate() {
-            ma.row_mut(r).scale_mut(*m);
-        }
-        let mut h = a.transpose() * ma;
-        for i in 0..8 {
-            h[(i, i)] += self.inertias()[i];
-        }
+        let (a, ma, h) = self.eliminated_inertia(&x2);
         let load = bias.component_mul(self.mass_diagonal()) + self.gravity_vector();
         let mut rhs = -(a.transpose() * load);
         let b_tau = self.torque_map() * tau;

@@ -89,17 +89,7 @@ impl RawModel {
         let theta = &state.theta;
         let x2 = self.x2(theta);
         let x4 = self.x4(theta);
-        let mut a = Matrix::<16, 9>::zeros();
-        a.fixed_columns_mut::<8>(0).copy_from(&x2);
-        a.set_column(8, self.e());
-        let mut ma = a;
-        for (r, m) in self.mass_diagonal().iter().enumerate() {
-            ma.row_mut(r).scale_mut(*m);
-        }
-        let mut h = a.transpose() * ma;
-        for i in 0..8 {
-            h[(i, i)] += self.inertias()[i];
-        }
+        let (_, ma, h) = self.eliminated_inertia(&x2);
         let mut k = Matrix::<11, 11>::zeros();
         let mut f = Vector::<11>::zeros();
         k.fixed_view_mut::<8, 9>(0, 0)
