@@ -331,15 +331,27 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Result<Q> {
-        let trig = Trig::new(q);
+        self.accelerations_trig(phase, &Trig::new(q), qd, moments, s)
+    }
+
+    /// [`Self::accelerations`] with the trigonometry of θ already done (the simulator
+    /// shares it between an evaluation and the event functions at the same state).
+    pub fn accelerations_trig(
+        &self,
+        phase: Phase,
+        trig: &Trig,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+    ) -> Result<Q> {
         let qd: [f64; N_SEG] = (*qd).into();
         let mut a = [[0.0; N_SEG]; N_SEG];
         let mut b: [f64; N_SEG] = self.moment_forces(phase, moments).into();
-        self.fast[phase.index()].assemble(&trig, &qd, self.params.gravity, &mut a, &mut b);
+        self.fast[phase.index()].assemble(trig, &qd, self.params.gravity, &mut a, &mut b);
         if let Some(gap) = &self.layouts[phase.index()].hip_gap {
             add_hip_spring(
                 gap,
-                &trig,
+                trig,
                 &qd,
                 s,
                 self.params.hip_stiffness,
@@ -507,13 +519,30 @@ impl OnyshkoWinter {
         )
     }
 
+    /// [`Self::right_foot_moment_about_toe`] with the trigonometry of θ already done.
+    pub fn right_foot_moment_about_toe_trig(
+        &self,
+        trig: &Trig,
+        qd: &Q,
+        qdd: &Q,
+        moments: &Moments,
+    ) -> f64 {
+        let ankle = self.required_force(Phase::FootFlat, Carried::AboveRightAnkle, trig, qd, qdd);
+        self.moment_about_toe(ankle, moments)
+    }
+
     /// Phase 3: net moment on the fixed right foot about its toe from everything but the
     /// floor (N·m, CCW positive): the ankle reaction, the ankle moment `M_ra` and the foot's
     /// weight. Positive presses the heel into the floor; RHO is when it falls through zero
     /// ("as soon as this moment changes sign to lift the heel, Phase 3 ends"). The heel's
     /// share of the floor load is this moment divided by the heel–toe length.
     pub fn right_foot_moment_about_toe(&self, q: &Q, qd: &Q, qdd: &Q, moments: &Moments) -> f64 {
-        let on_foot_from_shank = -self.right_ankle_reaction(q, qd, qdd);
+        self.moment_about_toe(self.right_ankle_reaction(q, qd, qdd), moments)
+    }
+
+    /// The net moment on the fixed right foot about its toe, given the ankle reaction.
+    fn moment_about_toe(&self, right_ankle_reaction: Vec2, moments: &Moments) -> f64 {
+        let on_foot_from_shank = -right_ankle_reaction;
         let weight = Vec2::new(0.0, -self.params.foot_mass * self.params.gravity);
         let toe = self.foot.toe;
         let r_ankle = self.foot.ankle - toe;

@@ -114,8 +114,8 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
             EventKind::LeftToeOff => sys.floor_reactions(t, y)?.left.map_or(0.0, |f| f.y),
             EventKind::RightFootFlat => q[0] - model.params().beta,
             EventKind::RightHeelOff => {
-                let (q, qd, qdd) = sys.kinematics(t, y)?;
-                model.right_foot_moment_about_toe(&q, &qd, &qdd, &sys.moments(t, y))
+                let (_, qd, qdd) = sys.kinematics(t, y)?;
+                model.right_foot_moment_about_toe_trig(&sys.trig(y), &qd, &qdd, &sys.moments(t, y))
             }
             EventKind::LeftHeelStrike => sys.point(Point::LeftHeel, y).y,
             EventKind::FallHatTilt => {

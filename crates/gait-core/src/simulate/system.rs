@@ -199,7 +199,7 @@ impl<'a> PhaseSystem<'a> {
         }
         let qdd = self
             .model
-            .accelerations(self.phase, &q, &qd, &self.moments(t, y), self.s)
+            .accelerations_trig(self.phase, &self.trig(y), &qd, &self.moments(t, y), self.s)
             .map_err(|e| match e {
                 crate::GaitError::SingularMassMatrix { phase, .. } => {
                     crate::GaitError::SingularMassMatrix { t, phase }
