@@ -29,6 +29,39 @@ pub fn unit(t: Real) -> Vec2 {
 /// `x` it defers to `f64::sin_cos`.
 #[inline]
 pub fn sin_cos(x: Real) -> (Real, Real) {
+    if x.is_nan() || x.abs() >= 1e5 {
+        return x.sin_cos();
+    }
+    let (s, c) = sin_cos_reduced(x);
+    (Real::from_bits(s), Real::from_bits(c))
+}
+
+/// [`sin_cos`] of every element, bitwise the same values. The kernel has no branch per
+/// element (the quadrant is applied by bit masks), so the compiler evaluates the elements
+/// side by side in vector registers: the seven angles of a model evaluation cost about half
+/// of seven scalar calls. Falls back to the scalar calls if any element is NaN or
+/// `|x| ≥ 1e5`.
+#[inline]
+pub fn sin_cos_array<const N: usize>(x: &[Real; N]) -> ([Real; N], [Real; N]) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    if x.iter().any(|v| v.is_nan() || v.abs() >= 1e5) {
+        for i in 0..N {
+            (sin[i], cos[i]) = sin_cos(x[i]);
+        }
+        return (sin, cos);
+    }
+    for i in 0..N {
+        let (s, c) = sin_cos_reduced(x[i]);
+        sin[i] = Real::from_bits(s);
+        cos[i] = Real::from_bits(c);
+    }
+    (sin, cos)
+}
+
+/// The kernel of [`sin_cos`] for a finite `|x| < 1e5`: the bit patterns of (sin x, cos x).
+#[inline(always)]
+fn sin_cos_reduced(x: Real) -> (u64, u64) {
     const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.570_796_326_734_125_6;
     const PIO2_1T: f64 = 6.077_100_506_506_192e-11;
@@ -45,11 +78,9 @@ pub fn sin_cos(x: Real) -> (Real, Real) {
     const C4: f64 = -2.755_731_435_139_066_3e-7;
     const C5: f64 = 2.087_572_321_298_175e-9;
     const C6: f64 = -1.135_964_755_778_819_5e-11;
-    if x.is_nan() || x.abs() >= 1e5 {
-        return x.sin_cos();
-    }
     let shifted = x * TWO_OVER_PI + ROUND;
-    let quadrant = shifted.to_bits() as u32;
+    // The low bits of the shifted mantissa are the quadrant k mod 4 (two's complement).
+    let quadrant = shifted.to_bits();
     let k = shifted - ROUND;
     let r = (x - k * PIO2_1) - k * PIO2_1T;
     let z = r * r;
@@ -58,14 +89,15 @@ pub fn sin_cos(x: Real) -> (Real, Real) {
     let w = 1.0 - hz;
     let cos_r =
         w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
-    let (s, c) = if quadrant & 1 == 0 {
-        (sin_r, cos_r)
-    } else {
-        (cos_r, -sin_r)
-    };
-    let s = if quadrant & 2 == 0 { s } else { -s };
-    let c = if quadrant & 2 == 0 { c } else { -c };
-    (s, c)
+    // Odd quadrant: (sin, cos) = (cos_r, −sin_r); quadrants 2 and 3: both negated.
+    let odd = 0u64.wrapping_sub(quadrant & 1);
+    let (sin_bits, cos_bits) = (sin_r.to_bits(), cos_r.to_bits());
+    let neg_sin_bits = (-sin_r).to_bits();
+    let flip = (quadrant & 2) << 62;
+    (
+        ((sin_bits & !odd) | (cos_bits & odd)) ^ flip,
+        ((cos_bits & !odd) | (neg_sin_bits & odd)) ^ flip,
+    )
 }
 
 #[cfg(test)]
@@ -92,5 +124,41 @@ mod tests {
         assert!(worst <= 2.3e-16, "worst {worst:e}");
         assert!(super::sin_cos(f64::NAN).0.is_nan());
         assert_eq!(super::sin_cos(1e300), 1e300f64.sin_cos());
+    }
+
+    /// The branch-free array form gives bitwise the scalar values, also on the fallback
+    /// (NaN, ±∞, |x| ≥ 1e5) and at ±0.
+    #[test]
+    fn sin_cos_array_is_bitwise_the_scalar() {
+        let mut x = [0.0f64; 7];
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        for round in 0..20_000 {
+            for v in &mut x {
+                state = state
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1);
+                *v = ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 100.0;
+            }
+            if round % 1000 == 1 {
+                x[round % 7] = [f64::NAN, f64::INFINITY, 2e5, -0.0][round / 1000 % 4];
+            }
+            if round == 2 {
+                x = [
+                    0.0,
+                    -0.0,
+                    1e-300,
+                    -1e-300,
+                    std::f64::consts::FRAC_PI_4,
+                    1e5 - 1.0,
+                    -3.0,
+                ];
+            }
+            let (s, c) = super::sin_cos_array(&x);
+            for i in 0..7 {
+                let (s0, c0) = super::sin_cos(x[i]);
+                assert_eq!(s[i].to_bits(), s0.to_bits(), "sin {}", x[i]);
+                assert_eq!(c[i].to_bits(), c0.to_bits(), "cos {}", x[i]);
+            }
+        }
     }
 }

@@ -39,17 +39,17 @@ pub struct Trig {
 }
 
 impl Trig {
-    /// Seven `sin_cos` calls.
+    /// The seven `sin_cos` side by side ([`crate::math::sin_cos_array`]).
     #[inline]
     pub fn new(theta: &crate::math::Vector<N_SEG>) -> Self {
-        let mut cos = [0.0; N_SEG];
-        let mut sin = [0.0; N_SEG];
-        for j in 0..N_SEG {
-            let (s, c) = crate::math::sin_cos(theta[j]);
-            sin[j] = s;
-            cos[j] = c;
+        // Padded to eight lanes, a whole number of vector registers.
+        let mut lanes = [0.0; 8];
+        lanes[..N_SEG].copy_from_slice(theta.as_slice());
+        let (sin, cos) = crate::math::sin_cos_array(&lanes);
+        Self {
+            cos: std::array::from_fn(|j| cos[j]),
+            sin: std::array::from_fn(|j| sin[j]),
         }
-        Self { cos, sin }
     }
 
     /// `w ⊙ e^{iθ_j}`.

@@ -12,7 +12,10 @@
 use nalgebra::Cholesky;
 
 use super::chain::{PointMap, Trig, N_SEG};
-use super::fast::{add_hip_spring, cholesky_solve_block, FastCoefficients};
+use super::fast::{
+    add_hip_spring, cholesky_solve_block, solve_arrow, solve_spd3, solve_spd4, FastCoefficients,
+    LANES,
+};
 use super::foot::FootGeometry;
 use super::params::Params;
 use super::phase::{seg, Phase, PhaseLayout, Point, N_POINTS};
@@ -345,7 +348,7 @@ impl OnyshkoWinter {
         s: f64,
     ) -> Result<Q> {
         let qd: [f64; N_SEG] = (*qd).into();
-        let mut a = [[0.0; N_SEG]; N_SEG];
+        let mut a = [[0.0; LANES]; N_SEG];
         let mut b: [f64; N_SEG] = self.moment_forces(phase, moments).into();
         self.fast[phase.index()].assemble(trig, &qd, self.params.gravity, &mut a, &mut b);
         if let Some(gap) = &self.layouts[phase.index()].hip_gap {
@@ -359,14 +362,18 @@ impl OnyshkoWinter {
                 &mut b,
             );
         }
+        let arrow = self.fast[phase.index()].arrow();
         let solved = match phase {
-            Phase::DoubleSupport => {
-                cholesky_solve_block::<3>(&a, &mut b, 0) && cholesky_solve_block::<4>(&a, &mut b, 3)
-            }
+            Phase::DoubleSupport => solve_spd3(&a, &mut b, 0) && solve_spd4(&a, &mut b, 3),
             Phase::FootFlat => {
                 b[seg::RIGHT_FOOT] = 0.0;
-                cholesky_solve_block::<6>(&a, &mut b, 1)
+                if arrow {
+                    solve_arrow::<2>(&a, &mut b)
+                } else {
+                    cholesky_solve_block::<6>(&a, &mut b, 1)
+                }
             }
+            Phase::HeelPivot | Phase::ToePivot if arrow => solve_arrow::<3>(&a, &mut b),
             Phase::HeelPivot | Phase::ToePivot => cholesky_solve_block::<7>(&a, &mut b, 0),
         };
         if solved {

@@ -256,8 +256,19 @@ mod tests {
     };
 
     /// The tuning command's pipeline, replayed from Winter's tables and the saved optimiser
-    /// variables, reproduces the shipped histories and initial state (written in full
-    /// precision: 1e-12 allowed for the summation order of a different build).
+    /// variables, reproduces the shipped histories and initial state.
+    ///
+    /// Tolerances: the initial state is a closed form of the variables (1e-12 for the
+    /// summation order of a different build). The moment histories are samples of the
+    /// closed-loop step, integrated adaptively: a last-bit change in one evaluation (say, a
+    /// reordered sum in the solver) changes the accepted steps, so the samples move at the
+    /// integrator's tolerance, and the PD gains (≤ 300 N·m/rad) and the toe-pivot phase
+    /// (e-fold ≈ 35 ms) magnify that. Measured when the solver's summation order last
+    /// changed: 7.8e-6, 4.3e-5, 5.4e-5 and 1.2e-4 N·m in Phases 1–4, against moments of
+    /// ≈ 100 N·m. Hence 1e-3 N·m (1e-5 of the moments): far below any change of the data,
+    /// the variables or the pipeline, which move them by ≥ 0.01 N·m. The sample times are a
+    /// 0.5 ms grid from each closed-loop event (phase-relative), and those moved by up to
+    /// 1.3e-7 s (RHO, a slow crossing of the heel-off criterion): 1e-6 s.
     #[test]
     fn shipped_files_are_rebuilt_from_the_data_and_the_saved_variables() {
         let data =
@@ -276,7 +287,7 @@ mod tests {
             assert_eq!(tables[k].len(), csv[k].len(), "phase {} rows", k + 1);
             for (a, b) in tables[k].iter().zip(&csv[k]) {
                 assert!(
-                    (a.0 - b.0).abs() < 1e-12,
+                    (a.0 - b.0).abs() < 1e-6,
                     "phase {} t {} vs {}",
                     k + 1,
                     a.0,
@@ -284,10 +295,12 @@ mod tests {
                 );
                 for j in 0..N_MOMENTS {
                     assert!(
-                        (a.1[j] - b.1[j]).abs() < 1e-9,
-                        "phase {} t {} M{j}",
+                        (a.1[j] - b.1[j]).abs() < 1e-3,
+                        "phase {} t {} M{j}: {} vs {}",
                         k + 1,
-                        a.0
+                        a.0,
+                        a.1[j],
+                        b.1[j]
                     );
                 }
             }
