@@ -127,6 +127,40 @@ pub struct MomentTable {
     y: Vec<[f64; N_MOMENTS]>,
     /// One cubic per interval, `x.len() − 1` of them.
     pieces: Vec<Piece>,
+    /// Where to start looking for the interval of a coordinate ([`MomentTable::interval`]).
+    buckets: Buckets,
+}
+
+/// An even grid over the knots' range, `2 × (intervals)` buckets, each holding the interval
+/// that contains its left edge: the interval of `x` is then found from one multiplication
+/// and a step or two, instead of a binary search (≈ 9 halvings on a shipped table, at every
+/// evaluation of a simulation).
+#[derive(Clone, Debug, PartialEq)]
+struct Buckets {
+    /// Buckets per unit of the knot coordinate.
+    per_unit: f64,
+    /// Interval at each bucket's left edge.
+    first: Vec<u32>,
+}
+
+impl Buckets {
+    fn new(x: &[f64]) -> Self {
+        let (Some(&x_first), Some(&x_last)) = (x.first(), x.last()) else {
+            return Self {
+                per_unit: 0.0,
+                first: vec![0],
+            };
+        };
+        let n = 2 * x.len().saturating_sub(1).max(1);
+        let per_unit = n as f64 / (x_last - x_first);
+        let first = (0..n)
+            .map(|k| {
+                let edge = x_first + k as f64 / per_unit;
+                x.partition_point(|&v| v <= edge).saturating_sub(1) as u32
+            })
+            .collect();
+        Self { per_unit, first }
+    }
 }
 
 /// The serialized form of a [`MomentTable`] (the spline coefficients are recomputed).
@@ -222,6 +256,7 @@ impl MomentTable {
         Ok(Self {
             time_base,
             interpolation,
+            buckets: Buckets::new(&time),
             x: time,
             y: moments,
             pieces,
@@ -287,11 +322,7 @@ impl MomentTable {
             return self.row(self.x.len() - 1);
         }
         // x_first < x < x_last (or NaN, which lands in interval 0 and propagates).
-        let i = self
-            .x
-            .partition_point(|&k| k <= x)
-            .saturating_sub(1)
-            .min(self.pieces.len().saturating_sub(1));
+        let i = self.interval(x, x_first);
         let (Some(piece), Some(&xi)) = (self.pieces.get(i), self.x.get(i)) else {
             return Moments::zeros();
         };
@@ -300,6 +331,39 @@ impl MomentTable {
             let [c0, c1, c2, c3] = piece[j];
             c0 + dx * (c1 + dx * (c2 + dx * c3))
         })
+    }
+
+    /// The interval `i` with `x[i] ≤ x < x[i+1]` for `x_first < x < x_last` (0 for NaN).
+    ///
+    /// A simulation asks at every evaluation, so this is a hot path: start at the interval
+    /// of `x`'s bucket and step forward (a bucket is half the mean interval wide, so once or
+    /// not at all on an evenly sampled table like the shipped ones); after eight steps, or
+    /// if rounding put the bucket's edge past `x`, fall back to the binary search. The same
+    /// interval as the binary search in every case (tested).
+    #[inline]
+    pub(crate) fn interval(&self, x: f64, x_first: f64) -> usize {
+        let last = self.pieces.len().saturating_sub(1);
+        // `as usize` saturates (NaN → 0).
+        let k =
+            (((x - x_first) * self.buckets.per_unit) as usize).min(self.buckets.first.len() - 1);
+        let mut i = self
+            .buckets
+            .first
+            .get(k)
+            .map_or(0, |&i| i as usize)
+            .min(last);
+        if self.x.get(i).is_some_and(|&lo| lo <= x) {
+            for _ in 0..8 {
+                match self.x.get(i + 1) {
+                    Some(&hi) if x >= hi && i < last => i += 1,
+                    _ => return i,
+                }
+            }
+        }
+        self.x
+            .partition_point(|&k| k <= x)
+            .saturating_sub(1)
+            .min(last)
     }
 
     fn row(&self, i: usize) -> Moments {

@@ -39,6 +39,44 @@ fn linear_fn(j: usize, t: f64) -> f64 {
 
 // ---------------------------------------------------------------- tables
 
+/// The guessed interval lookup picks the binary search's interval on even, slightly uneven
+/// and very uneven knots, at random points, on the knots and one ulp either side of them.
+#[test]
+fn interval_lookup_matches_binary_search() {
+    let mut rng = Rng(3);
+    let even: Vec<f64> = (0..=460).map(|i| f64::from(i) * 5e-4).collect();
+    let mut grid_plus_end = even.clone();
+    grid_plus_end.push(0.2301234);
+    let jittered: Vec<f64> = (0..=200)
+        .map(|i| f64::from(i) + if i % 200 == 0 { 0.0 } else { 0.3 * rng.next() })
+        .collect();
+    let geometric: Vec<f64> = (0..60).map(|i| 1.2f64.powi(i) - 1.0).collect();
+    for knots in [even, grid_plus_end, jittered, geometric, uneven_knots()] {
+        let t = table(Interpolation::Linear, &knots, linear_fn);
+        let (first, last) = (knots[0], knots[knots.len() - 1]);
+        let reference = |x: f64| {
+            knots
+                .partition_point(|&k| k <= x)
+                .saturating_sub(1)
+                .min(knots.len() - 2)
+        };
+        let mut probes: Vec<f64> = (0..2000)
+            .map(|_| first + (last - first) * 0.5 * (rng.next() + 1.0))
+            .collect();
+        for &k in &knots {
+            probes.extend([
+                k,
+                f64::from_bits(k.to_bits() + 1),
+                f64::from_bits(k.to_bits().max(1) - 1),
+            ]);
+        }
+        for x in probes.into_iter().filter(|&x| first < x && x < last) {
+            assert_eq!(t.interval(x, first), reference(x), "x = {x:e}");
+        }
+        assert_eq!(t.interval(f64::NAN, first), 0);
+    }
+}
+
 /// Linear interpolation of linear data is exact up to rounding: a few flops on values of
 /// size ≤ 60 N·m, so 1e-12 N·m is ~100 ulp.
 #[test]

@@ -1,6 +1,6 @@
 //! One phase of the 7-segment model as a first-order ODE for the integrators.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
 use crate::integrate::OdeSystem;
@@ -66,9 +66,13 @@ pub trait MomentFeedback {
 /// observer's), so that an event function or the observer at a step's end reuses what the
 /// integrator just computed there.
 #[derive(Default)]
+///
+/// Looked up by comparing in place (`RefCell`, not `Cell`, which would copy the whole entry
+/// out at every look-up: ≈ 15 % of a step's instructions went to those copies).
 struct Cache {
-    accelerations: Cell<Option<(f64, State, Q)>>,
-    trig: Cell<Option<(Q, Trig)>>,
+    /// `(t, y) → (θ̈, joint moments)`.
+    accelerations: RefCell<Option<(f64, State, Q, Moments)>>,
+    trig: RefCell<Option<(Q, Trig)>>,
     /// Wall-clock deadline and the budget it came from (s).
     deadline: Cell<Option<(std::time::Instant, f64)>>,
     /// Right-hand-side evaluations, for checking the deadline every 64th.
@@ -138,14 +142,15 @@ impl<'a> PhaseSystem<'a> {
     /// The cosines and sines of θ at `y` (cached).
     #[inline]
     pub fn trig(&self, y: &State) -> Trig {
-        let q: Q = y.fixed_rows::<7>(0).into_owned();
-        if let Some((q_last, trig)) = self.cache.trig.get() {
-            if q_last == q {
-                return trig;
+        let q = y.fixed_rows::<7>(0);
+        if let Some((q_last, trig)) = &*self.cache.trig.borrow() {
+            if *q_last == q {
+                return *trig;
             }
         }
+        let q: Q = q.into_owned();
         let trig = Trig::new(&q);
-        self.cache.trig.set(Some((q, trig)));
+        *self.cache.trig.borrow_mut() = Some((q, trig));
         trig
     }
 
@@ -170,8 +175,19 @@ impl<'a> PhaseSystem<'a> {
     }
 
     /// The joint moments at `(t, y)`: the schedule's, plus the feedback's if there is one.
+    /// From the cache when θ̈ was just computed there (the RHO criterion needs both).
     #[inline]
     pub fn moments(&self, t: f64, y: &State) -> Moments {
+        if let Some((t_last, y_last, _, moments)) = &*self.cache.accelerations.borrow() {
+            if *t_last == t && y_last == y {
+                return *moments;
+            }
+        }
+        self.moments_uncached(t, y)
+    }
+
+    #[inline]
+    fn moments_uncached(&self, t: f64, y: &State) -> Moments {
         let scheduled = self.schedule.at(t, self.phase, self.phase_start);
         match self.feedback {
             None => scheduled,
@@ -192,21 +208,22 @@ impl<'a> PhaseSystem<'a> {
         if self.phase == Phase::FootFlat {
             qd[0] = 0.0;
         }
-        if let Some((t_last, y_last, qdd)) = self.cache.accelerations.get() {
-            if t_last == t && y_last == *y {
-                return Ok((q, qd, qdd));
+        if let Some((t_last, y_last, qdd, _)) = &*self.cache.accelerations.borrow() {
+            if *t_last == t && y_last == y {
+                return Ok((q, qd, *qdd));
             }
         }
+        let moments = self.moments_uncached(t, y);
         let qdd = self
             .model
-            .accelerations_trig(self.phase, &self.trig(y), &qd, &self.moments(t, y), self.s)
+            .accelerations_trig(self.phase, &self.trig(y), &qd, &moments, self.s)
             .map_err(|e| match e {
                 crate::GaitError::SingularMassMatrix { phase, .. } => {
                     crate::GaitError::SingularMassMatrix { t, phase }
                 }
                 other => other,
             })?;
-        self.cache.accelerations.set(Some((t, *y, qdd)));
+        *self.cache.accelerations.borrow_mut() = Some((t, *y, qdd, moments));
         Ok((q, qd, qdd))
     }
 }
