@@ -18,6 +18,16 @@ pub fn unit(t: Real) -> Vec2 {
     Vec2::new(t.cos(), t.sin())
 }
 
+/// Whether the CPU has AVX2 (x86-64; detected once by `std`, then a load and a test). The
+/// hot paths that are worth it ([`crate::onyshko_winter::OnyshkoWinter::accelerations_trig`],
+/// [`crate::onyshko_winter::chain::Trig::new`]) are compiled twice and pick a variant
+/// with it; the wheel and the library stay runnable on any x86-64.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub fn has_avx2() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
 /// `(sin x, cos x)` with one shared argument reduction.
 ///
 /// Written here because the seven `sin_cos` calls are the largest single cost of an
@@ -41,7 +51,7 @@ pub fn sin_cos(x: Real) -> (Real, Real) {
 /// side by side in vector registers: the seven angles of a model evaluation cost about half
 /// of seven scalar calls. Falls back to the scalar calls if any element is NaN or
 /// `|x| ≥ 1e5`.
-#[inline]
+#[inline(always)]
 pub fn sin_cos_array<const N: usize>(x: &[Real; N]) -> ([Real; N], [Real; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];

@@ -39,9 +39,33 @@ pub struct Trig {
 }
 
 impl Trig {
-    /// The seven `sin_cos` side by side ([`crate::math::sin_cos_array`]).
+    /// The seven `sin_cos` side by side ([`crate::math::sin_cos_array`]); compiled for AVX2
+    /// too and picked at run time (bitwise the same values, tested).
     #[inline]
     pub fn new(theta: &crate::math::Vector<N_SEG>) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if crate::math::has_avx2() {
+            // SAFETY: the CPU supports AVX2 (run-time check above).
+            return unsafe { Self::new_avx2(theta) };
+        }
+        Self::new_portable(theta)
+    }
+
+    /// [`Self::new_portable`] compiled for AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[doc(hidden)]
+    pub unsafe fn new_avx2(theta: &crate::math::Vector<N_SEG>) -> Self {
+        Self::new_portable(theta)
+    }
+
+    /// The body of [`Self::new`], inlined into each compiled variant.
+    #[inline(always)]
+    #[doc(hidden)]
+    pub fn new_portable(theta: &crate::math::Vector<N_SEG>) -> Self {
         // Padded to eight lanes, a whole number of vector registers.
         let mut lanes = [0.0; 8];
         lanes[..N_SEG].copy_from_slice(theta.as_slice());

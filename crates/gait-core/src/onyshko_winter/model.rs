@@ -222,6 +222,7 @@ impl OnyshkoWinter {
 
     /// Generalised forces of the joint moments: `+M` on the distal, `−M` on the proximal
     /// segment's equation (the paper's `R_i`), N·m.
+    #[inline]
     pub fn moment_forces(&self, phase: Phase, moments: &Moments) -> Q {
         let mut q = Q::zeros();
         for (m, (distal, proximal)) in moments.iter().zip(JOINTS.iter()) {
@@ -320,9 +321,10 @@ impl OnyshkoWinter {
         (a, b)
     }
 
-    /// Angular accelerations θ̈ from `[a_ij] θ̈ = b` by Cholesky solves that follow the
+    /// Angular accelerations θ̈ from `[a_ij] θ̈ = b` by symmetric solves that follow the
     /// phase's structure: 3 + 4 blocks in Phase 1 (eq. (3)), 6 × 6 in Phase 3 (θ̈1 = 0,
-    /// θ1 ignored), 7 × 7 otherwise (eq. (5)). No allocation.
+    /// θ1 ignored), 7 × 7 otherwise (eq. (5)), each eliminated along the body's tree
+    /// ([`super::fast`]). No allocation.
     ///
     /// `s` is used in Phase 1 only. Non-finite inputs give
     /// [`GaitError::SingularMassMatrix`] or non-finite outputs.
@@ -339,7 +341,49 @@ impl OnyshkoWinter {
 
     /// [`Self::accelerations`] with the trigonometry of θ already done (the simulator
     /// shares it between an evaluation and the event functions at the same state).
+    ///
+    /// On an x86-64 CPU with AVX2 (checked at run time) the same code runs compiled for
+    /// AVX2: wider vectors and three-operand instructions, ≈ 15 % less time. The arithmetic
+    /// is the same IEEE operations in the same order (Rust never fuses a multiply and an add
+    /// by itself), so both paths give bitwise the same θ̈ (tested).
     pub fn accelerations_trig(
+        &self,
+        phase: Phase,
+        trig: &Trig,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+    ) -> Result<Q> {
+        #[cfg(target_arch = "x86_64")]
+        if crate::math::has_avx2() {
+            // SAFETY: the CPU supports AVX2 (run-time check above).
+            return unsafe { self.accelerations_avx2(phase, trig, qd, moments, s) };
+        }
+        self.accelerations_portable(phase, trig, qd, moments, s)
+    }
+
+    /// [`Self::accelerations_portable`] compiled for AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[doc(hidden)]
+    pub unsafe fn accelerations_avx2(
+        &self,
+        phase: Phase,
+        trig: &Trig,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+    ) -> Result<Q> {
+        self.accelerations_portable(phase, trig, qd, moments, s)
+    }
+
+    /// The body of [`Self::accelerations_trig`], inlined into each compiled variant.
+    #[inline(always)]
+    #[doc(hidden)]
+    pub fn accelerations_portable(
         &self,
         phase: Phase,
         trig: &Trig,

@@ -1,7 +1,7 @@
 //! Independent witnesses for every equation of the 7-segment model.
 #![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
-use super::chain::N_SEG;
+use super::chain::{Trig, N_SEG};
 use super::fixtures::{double_support_s, walking_posture, SplitMix};
 use super::model::{cross, Moments, OnyshkoWinter, Q};
 use super::params::Params;
@@ -405,4 +405,38 @@ fn fast_path_matches_nalgebra_reference() {
     assert!(m
         .accelerations(Phase::HeelPivot, &q, &Q::zeros(), &Moments::zeros(), 0.0)
         .is_err());
+}
+
+/// The AVX2 build of the hot path computes bitwise what the portable one does (same IEEE
+/// operations in the same order; only the instruction encoding and vector width differ), for
+/// θ̈ and for the trigonometry, at 4 000 random states in every phase. Skipped (passes
+/// trivially, with a note) on a CPU without AVX2.
+#[test]
+fn avx2_and_portable_paths_agree_bitwise() {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if !crate::math::has_avx2() {
+            eprintln!("no AVX2 on this CPU: only the portable path exists here");
+            return;
+        }
+        let m = model();
+        let mut rng = SplitMix(23);
+        for phase in Phase::ALL {
+            for _ in 0..1000 {
+                let (q, qd) = rng.state(1.0, 5.0);
+                let mo = rng.moments(100.0);
+                let portable = Trig::new_portable(&q);
+                // SAFETY: AVX2 checked above.
+                let wide = unsafe { Trig::new_avx2(&q) };
+                assert_eq!(portable.sin.map(f64::to_bits), wide.sin.map(f64::to_bits));
+                assert_eq!(portable.cos.map(f64::to_bits), wide.cos.map(f64::to_bits));
+                let a = m
+                    .accelerations_portable(phase, &portable, &qd, &mo, 0.31)
+                    .unwrap();
+                // SAFETY: AVX2 checked above.
+                let b = unsafe { m.accelerations_avx2(phase, &portable, &qd, &mo, 0.31) }.unwrap();
+                assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "phase {phase}");
+            }
+        }
+    }
 }

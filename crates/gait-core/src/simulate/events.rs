@@ -115,7 +115,10 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
             EventKind::RightFootFlat => q[0] - model.params().beta,
             EventKind::RightHeelOff => {
                 let (_, qd, qdd) = sys.kinematics(t, y)?;
-                model.right_foot_moment_about_toe_trig(&sys.trig(y), &qd, &qdd, &sys.moments(t, y))
+                let moments = sys.moments(t, y);
+                sys.with_trig(y, |trig| {
+                    model.right_foot_moment_about_toe_trig(trig, &qd, &qdd, &moments)
+                })
             }
             EventKind::LeftHeelStrike => sys.point(Point::LeftHeel, y).y,
             EventKind::FallHatTilt => {
@@ -127,14 +130,13 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
                 let l = sys.point(Point::LeftKnee, y).y;
                 r.min(l)
             }
-            EventKind::FallLegInverted => {
-                let trig = sys.trig(y);
-                // θ2, θ3 (right shank, thigh), θ5, θ6 (left thigh, shank).
+            // θ2, θ3 (right shank, thigh), θ5, θ6 (left thigh, shank).
+            EventKind::FallLegInverted => sys.with_trig(y, |trig| {
                 [1, 2, 4, 5]
                     .iter()
                     .map(|&j| trig.sin[j])
                     .fold(f64::INFINITY, f64::min)
-            }
+            }),
             EventKind::RightReactionNegative => sys.floor_reactions(t, y)?.right.y,
             EventKind::LeftToeBelowFloor => sys.point(Point::LeftToe, y).y,
         })

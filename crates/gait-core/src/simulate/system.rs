@@ -73,6 +73,7 @@ struct Cache {
     /// `(t, y) → (θ̈, joint moments)`.
     accelerations: RefCell<Option<(f64, State, Q, Moments)>>,
     trig: RefCell<Option<(Q, Trig)>>,
+    reactions: RefCell<Option<(f64, State, FloorReactions)>>,
     /// Wall-clock deadline and the budget it came from (s).
     deadline: Cell<Option<(std::time::Instant, f64)>>,
     /// Right-hand-side evaluations, for checking the deadline every 64th.
@@ -142,36 +143,51 @@ impl<'a> PhaseSystem<'a> {
     /// The cosines and sines of θ at `y` (cached).
     #[inline]
     pub fn trig(&self, y: &State) -> Trig {
+        self.with_trig(y, |trig| *trig)
+    }
+
+    /// `f` of the cosines and sines of θ at `y`, borrowed from the cache (no copy).
+    #[inline]
+    pub fn with_trig<R>(&self, y: &State, f: impl FnOnce(&Trig) -> R) -> R {
         let q = y.fixed_rows::<7>(0);
-        if let Some((q_last, trig)) = &*self.cache.trig.borrow() {
-            if *q_last == q {
-                return *trig;
+        {
+            let cache = self.cache.trig.borrow();
+            if let Some((q_last, trig)) = &*cache {
+                if *q_last == q {
+                    return f(trig);
+                }
             }
         }
         let q: Q = q.into_owned();
         let trig = Trig::new(&q);
+        let r = f(&trig);
         *self.cache.trig.borrow_mut() = Some((q, trig));
-        trig
+        r
     }
 
-    /// Floor reactions at `(t, y)` (N), from the cached accelerations and trigonometry.
+    /// Floor reactions at `(t, y)` (N), from the cached accelerations and trigonometry;
+    /// cached too (an event function and the peak-GRF observer ask at the same step end).
     #[inline]
     pub fn floor_reactions(&self, t: f64, y: &State) -> Result<FloorReactions> {
+        if let Some((t_last, y_last, r)) = &*self.cache.reactions.borrow() {
+            if *t_last == t && y_last == y {
+                return Ok(*r);
+            }
+        }
         let (_, qd, qdd) = self.kinematics(t, y)?;
-        let trig = self.trig(y);
-        Ok(self
-            .model
-            .floor_reactions_trig(self.phase, &trig, &qd, &qdd, self.s))
+        let r = self.with_trig(y, |trig| {
+            self.model
+                .floor_reactions_trig(self.phase, trig, &qd, &qdd, self.s)
+        });
+        *self.cache.reactions.borrow_mut() = Some((t, *y, r));
+        Ok(r)
     }
 
     /// Position of a named point at `y` (m).
     #[inline]
     pub fn point(&self, point: Point, y: &State) -> Vec2 {
-        let trig = self.trig(y);
-        self.model
-            .layout(self.phase)
-            .point(point)
-            .position(&trig, self.s)
+        let map = self.model.layout(self.phase).point(point);
+        self.with_trig(y, |trig| map.position(trig, self.s))
     }
 
     /// The joint moments at `(t, y)`: the schedule's, plus the feedback's if there is one.
