@@ -40,7 +40,11 @@ from mujoco import rollout
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
-CRITERION_JSON = ROOT / "target/criterion/onyshko_winter_accelerations/phase2/new/estimates.json"
+# cargo puts criterion's output under $CARGO_TARGET_DIR when it is set (else ./target).
+CRITERION_JSON = (
+    Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    / "criterion/onyshko_winter_accelerations/phase2/new/estimates.json"
+)
 
 PHASE = 2
 H = 1e-4
@@ -577,7 +581,7 @@ def main() -> None:
         "is a second native figure (RK4 = 4 stages; includes MuJoCo's full pipeline).",
         "* Rust figure: `cargo bench --bench dynamics -- accelerations/phase2` (criterion; "
         "random states near the walking posture), `median.point_estimate` of "
-        "`target/criterion/onyshko_winter_accelerations/phase2/new/estimates.json`.",
+        "`$CARGO_TARGET_DIR/criterion/onyshko_winter_accelerations/phase2/new/estimates.json` (`target/` by default).",
     ]
     Path(args.out).write_text("\n".join(md_lines) + "\n")
     print(f"wrote {args.out}")

@@ -378,8 +378,8 @@ fn point_velocities_match_finite_differences() {
     }
 }
 
-/// The hand-written hot path (plain arrays, own Cholesky) against nalgebra's mass matrix,
-/// right side and Cholesky: 1000 random states per phase, agreement to 1e-12 relative
+/// The hand-written hot path (plain arrays, tree-structured solves) against nalgebra's mass
+/// matrix, right side and Cholesky: 1000 random states per phase, agreement to 1e-12 relative
 /// (both are backward-stable solves of systems with condition numbers ≈ 1e3).
 #[test]
 fn fast_path_matches_nalgebra_reference() {
