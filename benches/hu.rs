@@ -38,7 +38,8 @@ fn forward_dynamics(c: &mut Criterion) {
         toe: &law,
         heel: &law,
     };
-    let standing = [3.14, 2.2, 1.3, 1.4, 1.57, 1.8, 1.6, 2.6];
+    // The standing posture of the `forward_dynamics` doc example (rad).
+    let standing = [std::f64::consts::PI, 2.2, 1.3, 1.4, 1.57, 1.8, 1.6, 2.6];
     let mut group = c.benchmark_group("hu/forward_dynamics");
     for case in ContactCase::ALL {
         let mut rng = Rng(42);
