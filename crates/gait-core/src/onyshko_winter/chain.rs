@@ -29,13 +29,18 @@ use crate::math::{Matrix, Vec2};
 /// Number of segment angles θ1…θ7.
 pub const N_SEG: usize = 7;
 
+/// Lanes of [`Trig`]: the seven angles and a padding lane (θ = 0), a whole number of
+/// vector registers.
+pub const TRIG_LANES: usize = 8;
+
 /// Cosines and sines of the seven segment angles: the only trigonometry an evaluation does.
+/// Index 7 is padding (cos 1, sin 0), so that whole-row products need no copy.
 #[derive(Clone, Copy, Debug)]
 pub struct Trig {
-    /// cos θ_j.
-    pub cos: [f64; N_SEG],
-    /// sin θ_j.
-    pub sin: [f64; N_SEG],
+    /// cos θ_j (j < 7), then 1.
+    pub cos: [f64; TRIG_LANES],
+    /// sin θ_j (j < 7), then 0.
+    pub sin: [f64; TRIG_LANES],
 }
 
 impl Trig {
@@ -66,14 +71,10 @@ impl Trig {
     #[inline(always)]
     #[doc(hidden)]
     pub fn new_portable(theta: &crate::math::Vector<N_SEG>) -> Self {
-        // Padded to eight lanes, a whole number of vector registers.
-        let mut lanes = [0.0; 8];
-        lanes[..N_SEG].copy_from_slice(theta.as_slice());
+        let lanes: [f64; TRIG_LANES] =
+            std::array::from_fn(|j| if j < N_SEG { theta[j] } else { 0.0 });
         let (sin, cos) = crate::math::sin_cos_array(&lanes);
-        Self {
-            cos: std::array::from_fn(|j| cos[j]),
-            sin: std::array::from_fn(|j| sin[j]),
-        }
+        Self { cos, sin }
     }
 
     /// `w ⊙ e^{iθ_j}`.

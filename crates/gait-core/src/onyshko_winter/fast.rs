@@ -31,17 +31,12 @@
 use super::chain::{perp, ChainCoefficients, PointMap, Trig, N_SEG};
 use crate::math::{Matrix, Vec2, Vector};
 
-/// Lanes of a padded row: seven entries and a zero, a whole number of vector registers.
-pub const LANES: usize = 8;
+/// Lanes of a padded row: seven entries and a zero, a whole number of vector registers (the
+/// same lanes as [`Trig`]'s).
+pub const LANES: usize = super::chain::TRIG_LANES;
 
 /// `[a_ij]` as rows padded to [`LANES`] (the eighth column is zero).
 pub type MassRows = [[f64; LANES]; N_SEG];
-
-/// `v` padded to [`LANES`] with a zero.
-#[inline(always)]
-fn padded(v: &[f64; N_SEG]) -> [f64; LANES] {
-    std::array::from_fn(|j| if j < N_SEG { v[j] } else { 0.0 })
-}
 
 /// `[c_jk]` (padded rows), `[s_jk]` and `Γ_j` as plain arrays, plus whether every `s_jk` is
 /// zero and whether the HAT–left-leg entries are.
@@ -105,14 +100,13 @@ impl FastCoefficients {
             //                              − cos θ_i Σ_j c_ij sin θ_j θ̇_j²
             // (the j = i terms cancel). Whole padded rows with constant bounds: no loop
             // control, and the compiler keeps the lanes in vector registers.
-            let (cos8, sin8) = (padded(cos), padded(sin));
             let mut c_cos = [0.0; LANES];
             let mut c_sin = [0.0; LANES];
             for j in 0..N_SEG {
                 let (cos_qd2, sin_qd2) = (cos[j] * qd2[j], sin[j] * qd2[j]);
                 let column = &self.c[j];
                 for i in 0..LANES {
-                    a[j][i] = column[i] * (cos8[j] * cos8[i] + sin8[j] * sin8[i]);
+                    a[j][i] = column[i] * (cos[j] * cos[i] + sin[j] * sin[i]);
                     c_cos[i] += column[i] * cos_qd2;
                     c_sin[i] += column[i] * sin_qd2;
                 }
