@@ -9,20 +9,8 @@ use gait_core::hu::cases::{ContactCase, ContactFriction, HuState};
 use gait_core::hu::friction::TanhFriction;
 use gait_core::hu::raw::{Angles, RawModel, Torques};
 use gait_core::hu::winter_stride::DoubleSupportSplit;
+use gait_core::onyshko_winter::fixtures::SplitMix;
 use std::hint::black_box;
-
-/// Deterministic numbers in [−1, 1) (SplitMix64), so every run times the same states.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
 
 fn forward_dynamics(c: &mut Criterion) {
     let Ok(body) = BodyParams::from_height_mass(1.8, 75.0) else {
@@ -42,17 +30,20 @@ fn forward_dynamics(c: &mut Criterion) {
     let standing = [std::f64::consts::PI, 2.2, 1.3, 1.4, 1.57, 1.8, 1.6, 2.6];
     let mut group = c.benchmark_group("hu/forward_dynamics");
     for case in ContactCase::ALL {
-        let mut rng = Rng(42);
+        let mut rng = SplitMix(42);
         group.bench_function(case.name().replace(", ", "_").replace(" ", "_"), |b| {
             b.iter_batched(
                 || {
                     let state = HuState {
-                        theta: Angles::from_fn(|i, _| standing[i] + 0.1 * rng.next()),
-                        theta_dot: Angles::from_fn(|_, _| rng.next()),
+                        theta: Angles::from_fn(|i, _| standing[i] + 0.1 * rng.uniform(-1.0, 1.0)),
+                        theta_dot: Angles::from_fn(|_, _| rng.uniform(-1.0, 1.0)),
                         x_t: 0.0,
-                        x_t_dot: 0.1 * rng.next(),
+                        x_t_dot: 0.1 * rng.uniform(-1.0, 1.0),
                     };
-                    (state, Torques::from_fn(|_, _| 30.0 * rng.next()))
+                    (
+                        state,
+                        Torques::from_fn(|_, _| 30.0 * rng.uniform(-1.0, 1.0)),
+                    )
                 },
                 |(state, tau)| black_box(model.forward_dynamics(case, &state, &tau, friction)),
                 BatchSize::SmallInput,
