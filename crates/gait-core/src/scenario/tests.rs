@@ -74,6 +74,50 @@ fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     );
 }
 
+/// Claim (1) as far as it holds for the shipped default (the strict test above is ignored):
+/// * at +10 %, the paper's reading in full: LHS earlier than the default's, with a step
+///   forward that is shorter (0 < step length < the default's);
+/// * at +20 %, LHS is earlier still and the signed step shorter, and the step is not a
+///   walkable one: before LHS the floor would have to pull the stance toe down
+///   (`RIGHT_REACTION_NEGATIVE`, the body vaulting off the stance foot): the paper's "fall
+///   soon after" comes within this step, and the heel strike behind the stance foot is that
+///   fall.
+#[test]
+fn left_ankle_more_in_phase_1_ends_the_step_earlier_and_shorter() {
+    let sc = Scenario::normal_walking().unwrap();
+    let base = run(&sc);
+    let t0 = event(&base, EventKind::LeftHeelStrike);
+    let at = |scale: f64| {
+        perturbed(
+            &sc,
+            Perturbation {
+                joint: 5,
+                window: Window::Phase(Phase::DoubleSupport),
+                scale,
+                offset: 0.0,
+            },
+        )
+    };
+    let plus10 = at(1.1);
+    let t10 = event(&plus10, EventKind::LeftHeelStrike);
+    assert!(
+        t10 < t0 && plus10.step_length > 0.0 && plus10.step_length < base.step_length,
+        "+10 %: LHS {t10} s vs {t0} s, step {} m vs {} m\n{}",
+        plus10.step_length,
+        base.step_length,
+        plus10.event_table()
+    );
+    let plus20 = at(1.2);
+    let t20 = event(&plus20, EventKind::LeftHeelStrike);
+    let pull = event(&plus20, EventKind::RightReactionNegative);
+    assert!(
+        t20 < t10 && plus20.step_length < plus10.step_length && pull < t20,
+        "+20 %: LHS {t20} s, step {} m, floor pulling from {pull} s\n{}",
+        plus20.step_length,
+        plus20.event_table()
+    );
+}
+
 fn event(s: &crate::simulate::Summary, k: EventKind) -> f64 {
     s.event_time(k)
         .unwrap_or_else(|| panic!("no {k:?}\n{}", s.event_table()))
