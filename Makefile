@@ -14,7 +14,7 @@ test:  ## every test (Rust and Python), as CI runs it
 	bash scripts/test.sh
 
 bench:  ## criterion benches
-	cargo bench --bench dynamics --bench simulate
+	cargo bench --bench dynamics --bench simulate --bench hu
 
 walk:  ## the main job on the default scenario
 	cargo run --release --example standing
