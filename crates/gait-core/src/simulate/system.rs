@@ -65,10 +65,11 @@ pub trait MomentFeedback {
 /// The last evaluations, shared by the clones of one phase system (the integrator's and the
 /// observer's), so that an event function or the observer at a step's end reuses what the
 /// integrator just computed there.
-#[derive(Default)]
 ///
 /// Looked up by comparing in place (`RefCell`, not `Cell`, which would copy the whole entry
-/// out at every look-up: ≈ 15 % of a step's instructions went to those copies).
+/// out at every look-up, 100–200 bytes each, several times per step). No borrow is held
+/// across a call that could take the same cell again.
+#[derive(Default)]
 struct Cache {
     /// `(t, y) → (θ̈, joint moments)`.
     accelerations: RefCell<Option<(f64, State, Q, Moments)>>,
