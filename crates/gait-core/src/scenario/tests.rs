@@ -53,12 +53,7 @@ fn default_completes_a_step_with_all_events_in_order() {
 fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     let sc = Scenario::normal_walking().unwrap();
     let base = run(&sc);
-    let p = Perturbation {
-        joint: 5,
-        window: Window::Phase(Phase::DoubleSupport),
-        scale: 1.2,
-        offset: 0.0,
-    };
+    let p = left_ankle_in_phase_1(1.2);
     assert_eq!(p, "left_ankle:phase1:+20%".parse::<Perturbation>().unwrap());
     let pert = run(&sc.with_schedule(sc.schedule.clone().perturbed(vec![p]).unwrap()));
     let t0 = event(&base, EventKind::LeftHeelStrike);
@@ -87,17 +82,7 @@ fn left_ankle_more_in_phase_1_ends_the_step_earlier_and_shorter() {
     let sc = Scenario::normal_walking().unwrap();
     let base = run(&sc);
     let t0 = event(&base, EventKind::LeftHeelStrike);
-    let at = |scale: f64| {
-        perturbed(
-            &sc,
-            Perturbation {
-                joint: 5,
-                window: Window::Phase(Phase::DoubleSupport),
-                scale,
-                offset: 0.0,
-            },
-        )
-    };
+    let at = |scale: f64| perturbed(&sc, left_ankle_in_phase_1(scale));
     let plus10 = at(1.1);
     let t10 = event(&plus10, EventKind::LeftHeelStrike);
     assert!(
@@ -116,6 +101,16 @@ fn left_ankle_more_in_phase_1_ends_the_step_earlier_and_shorter() {
         plus20.step_length,
         plus20.event_table()
     );
+}
+
+/// `M_la × scale` throughout Phase 1.
+fn left_ankle_in_phase_1(scale: f64) -> Perturbation {
+    Perturbation {
+        joint: 5,
+        window: Window::Phase(Phase::DoubleSupport),
+        scale,
+        offset: 0.0,
+    }
 }
 
 fn event(s: &crate::simulate::Summary, k: EventKind) -> f64 {
@@ -195,15 +190,7 @@ fn more_initial_left_ankle_moment_raises_the_peak_floor_reaction() {
     let mut sc = Scenario::normal_walking().unwrap();
     sc.options.t_max = event(&run(&sc), EventKind::LeftToeOff);
     let base = run(&sc);
-    let pert = perturbed(
-        &sc,
-        Perturbation {
-            joint: 5,
-            window: Window::Phase(Phase::DoubleSupport),
-            scale: 1.2,
-            offset: 0.0,
-        },
-    );
+    let pert = perturbed(&sc, left_ankle_in_phase_1(1.2));
     eprintln!(
         "peak vertical floor reaction over Phase 1: default {:.1} N, M_la × 1.2 {:.1} N",
         base.peak_vertical_grf, pert.peak_vertical_grf
