@@ -14,7 +14,7 @@
 //! |---|---|
 //! | `moments_raw.csv` | Winter's A.5 moments over one step, right side frames 28 → 62.5, left side shifted by half a stride, × (79.9/56.7)·(L_model/L_winter); percent of step |
 //! | `initial_state.toml` | Winter's A.3 angles/velocities at right heel contact, made consistent with double support |
-//! | `moments_phased.csv`, `initial_state_tuned.toml` | the result (`phase,t_s,…`: time since the phase began, every 0.5 ms), embedded at compile time (`include_str!`) |
+//! | `moments_phased.csv`, `initial_state_tuned.toml` | the result (`phase,t_s,…`: time since the phase began, every 2 ms), embedded at compile time (`include_str!`) |
 //! | `tuning.json` | settings, cost breakdowns and optimiser variables of both tuned stages (embedded: a test rebuilds the two files above from the Winter tables and these variables) |
 //!
 //! `cargo run --release --example tune_normal_walking` regenerates all four from the Winter

@@ -33,7 +33,10 @@ use crate::simulate::{
 };
 
 /// Sampling interval of the closed-loop moments that become the open-loop histories (s).
-pub const TABLE_DT: f64 = 5e-4;
+/// 2 ms rather than 0.5 ms: every knot's jump in the third derivative costs DOPRI5 accuracy,
+/// so the default needs ≈ 12 % fewer evaluations at rtol 1e-8 (3 476 against 3 938), and the
+/// playback stays within the bounds of `applied_moments_replay_the_closed_loop_step_open_loop`.
+pub const TABLE_DT: f64 = 2e-3;
 
 /// Winter's data turned into the model's initial state and moments (stage 1).
 #[derive(Clone, Debug)]
@@ -267,7 +270,7 @@ mod tests {
     /// changed: 7.8e-6, 4.3e-5, 5.4e-5 and 1.2e-4 N·m in Phases 1–4, against moments of
     /// ≈ 100 N·m. Hence 1e-3 N·m (1e-5 of the moments): far below any change of the data,
     /// the variables or the pipeline, which move them by ≥ 0.01 N·m. The sample times are a
-    /// 0.5 ms grid from each closed-loop event (phase-relative), and those moved by up to
+    /// [`TABLE_DT`] grid from each closed-loop event (phase-relative), and those moved by up to
     /// 1.3e-7 s (RHO, a slow crossing of the heel-off criterion): 1e-6 s.
     #[test]
     fn shipped_files_are_rebuilt_from_the_data_and_the_saved_variables() {

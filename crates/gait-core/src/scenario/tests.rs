@@ -47,9 +47,10 @@ fn default_completes_a_step_with_all_events_in_order() {
 /// Paper: "the left ankle moment is increased by 20 % in Phase 1 … left-heel-strike occurs
 /// quite early, at 0.45 s … a shorter time to complete the step and a shorter step size", then
 /// a fall. Here: LHS earlier than the default's and a step forward that is shorter
-/// (0 < step length < the default's).
+/// (0 < step length < the default's). On the shipped default: LHS 0.347 s (default 0.557 s),
+/// step 0.038 m (0.695 m); the forward step is short, and from +22 % the heel lands behind
+/// the stance foot (the 0.5 ms-sampled default before it did so from +13 %).
 #[test]
-#[ignore = "does not hold for the shipped default at +20 %: LHS comes early (0.328 s) but behind the stance foot (step length −0.178 m); +3 … +12 % give an earlier LHS with a shorter step forward (README, docs/make_sweep_figure.py)"]
 fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     let sc = Scenario::normal_walking().unwrap();
     let base = run(&sc);
@@ -69,14 +70,13 @@ fn left_ankle_plus_20_percent_in_phase_1_ends_the_step_earlier() {
     );
 }
 
-/// Claim (1) as far as it holds for the shipped default (the strict test above is ignored):
-/// * at +10 %, the paper's reading in full: LHS earlier than the default's, with a step
-///   forward that is shorter (0 < step length < the default's);
-/// * at +20 %, LHS is earlier still and the signed step shorter, and the step is not a
+/// Claim (1), the rest of it: the trend and the fall.
+/// * at +10 %, LHS earlier than the default's, with a step forward that is shorter
+///   (0 < step length < the default's);
+/// * at +20 %, LHS is earlier still and the step shorter still, and the step is not a
 ///   walkable one: before LHS the floor would have to pull the stance toe down
-///   (`RIGHT_REACTION_NEGATIVE`, the body vaulting off the stance foot): the paper's "fall
-///   soon after" comes within this step, and the heel strike behind the stance foot is that
-///   fall.
+///   (`RIGHT_REACTION_NEGATIVE`, the body vaulting off the stance foot). The paper's "fall
+///   soon after" comes within this step.
 #[test]
 fn left_ankle_more_in_phase_1_ends_the_step_earlier_and_shorter() {
     let sc = Scenario::normal_walking().unwrap();

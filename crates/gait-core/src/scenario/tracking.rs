@@ -309,9 +309,15 @@ mod tests {
     }
 
     /// The moments the shipped closed-loop step applied, sampled on the dense output every
-    /// [`TABLE_DT`] and played back open loop (cubic splines), give the same step: events
-    /// within 0.1 ms and angles within 1e-3 rad through RHO. (Cubic-spline error at 0.5 ms
-    /// is ~1e-6 N·m; the open-loop chain amplifies it ~1e2 over Phases 1–3.)
+    /// [`TABLE_DT`] (2 ms) and played back open loop (cubic splines), give the same step
+    /// through RHO: LTO and RFF within 0.1 ms, RHO within 2 ms, angles within 5e-3 rad.
+    ///
+    /// Why those bounds: the spline's error grows as TABLE_DT⁴ (≈ 1e-6 N·m at 0.5 ms, so
+    /// ≈ 3e-4 N·m at 2 ms), and the open-loop chain amplifies it ≈ 1e2 over Phases 1–3. RHO
+    /// is a slow crossing of the heel-off criterion, so its time moves most. Measured when
+    /// the sampling went from 0.5 to 2 ms: LTO 7e-8 s, RFF 1.4e-5 s, RHO 6.8e-4 s, angles
+    /// 2.9e-3 rad (0.5 ms gave ≤ 1e-4 s and ≤ 1e-3 rad, at 4× the knots and ≈ 13 % more
+    /// DOPRI5 evaluations in every later simulation of the default).
     #[test]
     fn applied_moments_replay_the_closed_loop_step_open_loop() {
         let build = NormalWalkingBuild::new(winter()).unwrap();
@@ -338,7 +344,8 @@ mod tests {
                 closed_run.summary.event_time(*kind).unwrap(),
                 open_run.summary.event_time(*kind).unwrap(),
             );
-            assert!((a - b).abs() < 1e-4, "{kind:?}: {a} vs {b}");
+            let bound = if *kind == STEP_EVENTS[2] { 2e-3 } else { 1e-4 };
+            assert!((a - b).abs() < bound, "{kind:?}: {a} vs {b}");
         }
         let mut worst: f64 = 0.0;
         let mut compared = 0;
@@ -360,9 +367,9 @@ mod tests {
                 compared += 1;
             }
         }
-        assert!(compared > 500, "{compared} samples compared");
+        assert!(compared > 100, "{compared} samples compared");
         assert!(
-            worst < 1e-3,
+            worst < 5e-3,
             "largest angle difference before RHO {worst} rad"
         );
         assert!(worst > 0.0, "open and closed loop took identical paths");
