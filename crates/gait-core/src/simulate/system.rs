@@ -232,8 +232,10 @@ impl<'a> PhaseSystem<'a> {
         }
         let moments = self.moments_uncached(t, y);
         let qdd = self
-            .model
-            .accelerations_trig(self.phase, &self.trig(y), &qd, &moments, self.s)
+            .with_trig(y, |trig| {
+                self.model
+                    .accelerations_trig(self.phase, trig, &qd, &moments, self.s)
+            })
             .map_err(|e| match e {
                 crate::GaitError::SingularMassMatrix { phase, .. } => {
                     crate::GaitError::SingularMassMatrix { t, phase }
