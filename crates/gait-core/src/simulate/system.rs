@@ -141,12 +141,6 @@ impl<'a> PhaseSystem<'a> {
         Ok(())
     }
 
-    /// The cosines and sines of θ at `y` (cached).
-    #[inline]
-    pub fn trig(&self, y: &State) -> Trig {
-        self.with_trig(y, |trig| *trig)
-    }
-
     /// `f` of the cosines and sines of θ at `y`, borrowed from the cache (no copy).
     #[inline]
     pub fn with_trig<R>(&self, y: &State, f: impl FnOnce(&Trig) -> R) -> R {
