@@ -55,7 +55,10 @@ pub fn sin_cos(x: Real) -> (Real, Real) {
 pub fn sin_cos_array<const N: usize>(x: &[Real; N]) -> ([Real; N], [Real; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
-    if x.iter().any(|v| v.is_nan() || v.abs() >= 1e5) {
+    // `|x| < 1e5` is false for NaN too; `&` (not `&&`, not `any`) keeps the check
+    // branch-free, one vector compare instead of a compare-and-branch per element.
+    let in_range = x.iter().fold(true, |ok, v| ok & (v.abs() < 1e5));
+    if !in_range {
         for i in 0..N {
             (sin[i], cos[i]) = sin_cos(x[i]);
         }

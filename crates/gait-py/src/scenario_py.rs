@@ -12,7 +12,7 @@
 //! | `.simulate(**opts)`, `gaitdyn.simulate(scenario, **opts)` | [`simulate`](gait_core::simulate::simulate) with the scenario's model |
 //!
 //! Options given as keywords (`integrator, rtol, atol, h, h_max, t_max, record_dt, impact,
-//! strict_contacts, max_events, wall_clock_budget`) replace the scenario's; the others keep the scenario's values (so
+//! strict_contacts, stop_at_breakpoints, max_events, wall_clock_budget`) replace the scenario's; the others keep the scenario's values (so
 //! `record_dt=None`, "record every step", differs from leaving `record_dt` out).
 
 use std::sync::OnceLock;
@@ -33,7 +33,7 @@ use crate::schedule::{self, PyMomentSchedule};
 use crate::simulate::{run_with, PySimResult};
 
 /// Keywords accepted by `simulate` and `with_options`.
-const OPTION_KEYS: [&str; 11] = [
+const OPTION_KEYS: [&str; 12] = [
     "integrator",
     "rtol",
     "atol",
@@ -43,6 +43,7 @@ const OPTION_KEYS: [&str; 11] = [
     "record_dt",
     "impact",
     "strict_contacts",
+    "stop_at_breakpoints",
     "max_events",
     "wall_clock_budget",
 ];
@@ -172,6 +173,11 @@ pub(crate) fn apply_options(
                     .extract::<bool>()
                     .map_err(|_| value_error(py, "strict_contacts", "expected a bool"))?;
             }
+            "stop_at_breakpoints" => {
+                options.stop_at_breakpoints = value
+                    .extract::<bool>()
+                    .map_err(|_| value_error(py, "stop_at_breakpoints", "expected a bool"))?;
+            }
             other => {
                 return Err(value_error(
                     py,
@@ -237,6 +243,7 @@ fn options_dict<'py>(py: Python<'py>, o: &SimOptions) -> PyResult<Bound<'py, PyD
         },
     )?;
     d.set_item("strict_contacts", o.strict_contacts)?;
+    d.set_item("stop_at_breakpoints", o.stop_at_breakpoints)?;
     d.set_item("event_tol", o.event_tol)?;
     d.set_item("max_steps", o.max_steps)?;
     d.set_item("max_events", o.max_events)?;
@@ -407,7 +414,7 @@ impl PyScenario {
     }
 
     /// The simulation options as a flat dict (`integrator, rtol, atol, h, h_max, t_max,
-    /// record_dt, impact, strict_contacts, event_tol, max_steps, max_events,
+    /// record_dt, impact, strict_contacts, stop_at_breakpoints, event_tol, max_steps, max_events,
     /// wall_clock_budget`).
     #[getter]
     fn options<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -477,7 +484,7 @@ impl PyScenario {
     }
 
     /// Simulate the step (GIL released). Keywords `integrator, rtol, atol, h, h_max, t_max,
-    /// record_dt, impact, strict_contacts, max_events, wall_clock_budget` (s) replace the
+    /// record_dt, impact, strict_contacts, stop_at_breakpoints, max_events, wall_clock_budget` (s) replace the
     /// scenario's options for this run; `max_events` and `wall_clock_budget` end a step with
     /// status `aborted` and the reason, not an exception.
     #[pyo3(signature = (**options))]

@@ -142,6 +142,15 @@ pub struct Dopri5Options {
     pub max_steps: u64,
     /// `Some(h)`: fixed step `h` (s), no error control (for convergence studies). Default `None`.
     pub fixed_step: Option<f64>,
+    /// End steps at the system's breakpoints ([`OdeSystem::breakpoint_after`], e.g. the
+    /// knots of a spline input) when driven by [`integrate_to`](super::integrate_to). Default
+    /// `true`; ignored with `fixed_step`.
+    #[serde(default = "yes")]
+    pub stop_at_breakpoints: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for Dopri5Options {
@@ -158,6 +167,7 @@ impl Default for Dopri5Options {
             beta: 0.04,
             max_steps: 100_000,
             fixed_step: None,
+            stop_at_breakpoints: true,
         }
     }
 }
@@ -197,6 +207,8 @@ impl Dopri5Options {
         beta: f64,
         /// Sets [`max_steps`](Dopri5Options::max_steps).
         max_steps: u64,
+        /// Sets [`stop_at_breakpoints`](Dopri5Options::stop_at_breakpoints).
+        stop_at_breakpoints: bool,
         /// Sets [`fixed_step`](Dopri5Options::fixed_step).
         fixed_step: Option<f64>,
     }
@@ -573,6 +585,11 @@ impl<const N: usize> Integrator<N> for Dopri5<N> {
 
     fn stats(&self) -> Stats {
         self.stats
+    }
+
+    /// [`Dopri5Options::stop_at_breakpoints`], unless the step size is fixed.
+    fn stops_at_breakpoints(&self) -> bool {
+        self.opts.stop_at_breakpoints && self.opts.fixed_step.is_none()
     }
 }
 

@@ -122,7 +122,12 @@ where
         event.reset();
     }
     loop {
-        let outcome = integ.step(sys, t_end)?;
+        let t_stop = if integ.stops_at_breakpoints() {
+            t_end.min(sys.breakpoint_after(integ.t()))
+        } else {
+            t_end
+        };
+        let outcome = integ.step(sys, t_stop)?;
         let StepOutcome::Accepted { t_old, t_new } = outcome else {
             return Ok(Finish {
                 t: integ.t(),

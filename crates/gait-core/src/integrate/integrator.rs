@@ -113,6 +113,13 @@ pub trait Integrator<const N: usize>: DenseOutput<N> {
 
     /// Work counters.
     fn stats(&self) -> Stats;
+
+    /// Whether [`integrate_to`](super::integrate_to) should end steps at the system's
+    /// breakpoints ([`OdeSystem::breakpoint_after`]). `false` (the default) for the
+    /// fixed-step methods, whose grid is the method; adaptive methods say `true`.
+    fn stops_at_breakpoints(&self) -> bool {
+        false
+    }
 }
 
 /// `true` if every component is finite.

@@ -31,6 +31,16 @@ pub trait OdeSystem<const N: usize> {
     /// # Errors
     /// Whatever the model reports, e.g. [`GaitError::SingularMassMatrix`](crate::GaitError::SingularMassMatrix).
     fn rhs(&mut self, t: f64, y: &Vector<N>, dydt: &mut Vector<N>) -> Result<()>;
+
+    /// The first time after `t` (s) where f is continuous but not smooth (say a knot of a
+    /// spline input, where its highest derivative jumps); `∞` (the default) if there is
+    /// none. An adaptive integrator driven by [`integrate_to`](super::integrate_to) ends a
+    /// step there instead of stepping across it: its error estimate assumes f is smooth
+    /// within a step (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.6, "discontinuities").
+    fn breakpoint_after(&self, t: f64) -> f64 {
+        let _ = t;
+        f64::INFINITY
+    }
 }
 
 impl<F, const N: usize> OdeSystem<N> for F

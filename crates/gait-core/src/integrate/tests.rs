@@ -948,3 +948,73 @@ fn stepping_does_not_allocate() {
     assert!(matches!(end.stop, Stop::Event(_)) && matches!(end_rk4.stop, Stop::Event(_)));
     assert_eq!(after - before, 0, "allocations during integration");
 }
+
+// ---------------------------------------------------------------------------------------------
+// Breakpoints.
+// ---------------------------------------------------------------------------------------------
+
+/// y' = Σ_k (t − t_k)₊³: a C² input whose third derivative jumps at each knot t_k, like a
+/// cubic-spline moment table. Exact: y = Σ_k (t − t_k)₊⁴ / 4.
+struct TruncatedCubics;
+const KNOTS: [f64; 3] = [0.3, 0.71, 1.234];
+
+impl OdeSystem<1> for TruncatedCubics {
+    fn rhs(&mut self, t: f64, _y: &Vector<1>, dydt: &mut Vector<1>) -> Result<()> {
+        dydt[0] = KNOTS.iter().map(|&k| (t - k).max(0.0).powi(3)).sum();
+        Ok(())
+    }
+
+    fn breakpoint_after(&self, t: f64) -> f64 {
+        KNOTS.into_iter().find(|&k| k > t).unwrap_or(f64::INFINITY)
+    }
+}
+
+/// The step ends and the final error of one run to t = 2.
+fn truncated_cubics_run<I: Integrator<1>>(integ: &mut I) -> (Vec<f64>, f64) {
+    let mut ends = Vec::new();
+    let end = integrate_to(
+        integ,
+        &mut TruncatedCubics,
+        0.0,
+        &Vector::<1>::zeros(),
+        2.0,
+        &mut [] as &mut [Event<NoEvent, 1>],
+        &RootOptions::default(),
+        |p| {
+            if let Progress::Step { t_new, .. } = p {
+                ends.push(t_new);
+            }
+        },
+    )
+    .unwrap();
+    let exact: f64 = KNOTS.iter().map(|&k| (2.0 - k).powi(4) / 4.0).sum();
+    (ends, (end.y[0] - exact).abs())
+}
+
+/// DOPRI5 ends a step on every breakpoint the system reports, and the input is then one
+/// cubic within every step, which a fifth-order method integrates exactly: the error is
+/// rounding (≤ 1e-13 on y ≈ 1.1, a few hundred ulps of accumulated sums; measured 4e-16).
+/// Stepping across the knots instead (the option off) lands on none of them and leaves an
+/// error the tolerance allows, ≥ 100× larger (measured 8e-6). RK4 keeps its grid.
+#[test]
+fn adaptive_steps_end_on_breakpoints_and_fixed_steps_keep_their_grid() {
+    let opts = Dopri5Options::default().rtol(1e-6).atol(1e-9);
+    let (ends, err_stopped) = truncated_cubics_run(&mut Dopri5::new(opts).unwrap());
+    for k in KNOTS {
+        assert!(ends.contains(&k), "no step ends at {k}: {ends:?}");
+    }
+    assert!(err_stopped <= 1e-13, "{err_stopped:e}");
+
+    let across = opts.stop_at_breakpoints(false);
+    let (ends, err_across) = truncated_cubics_run(&mut Dopri5::new(across).unwrap());
+    assert!(KNOTS.iter().all(|k| !ends.contains(k)), "{ends:?}");
+    assert!(
+        err_across >= 100.0 * err_stopped.max(1e-15),
+        "{err_across:e} vs {err_stopped:e}"
+    );
+
+    let (ends, _) = truncated_cubics_run(&mut Rk4::new(0.1).unwrap());
+    for (n, t) in ends.iter().enumerate() {
+        assert!((t - 0.1 * (n + 1) as f64).abs() < 1e-12, "{t}");
+    }
+}

@@ -44,6 +44,12 @@ pub struct Trig {
 }
 
 impl Trig {
+    /// Every angle zero (cos 1, sin 0), padding lane included: a value to overwrite.
+    pub const PADDING: Self = Self {
+        cos: [1.0; TRIG_LANES],
+        sin: [0.0; TRIG_LANES],
+    };
+
     /// The seven `sin_cos` side by side ([`crate::math::sin_cos_array`]); compiled for AVX2
     /// too and picked at run time (bitwise the same values, tested).
     #[inline]
@@ -186,6 +192,51 @@ impl PointMap {
             a += qdd[j] * perp(r) - qd[j] * qd[j] * r;
         }
         a
+    }
+}
+
+/// The height (y) of one point as a dot product with the padded trigonometry lanes: the y
+/// part of [`PointMap::position`], `p₀.y + S·p_S.y + Σ_j (w_jx sin θ_j + w_jy cos θ_j)`.
+///
+/// The event functions ask for heights only (heel strike, hip, knees, swing toe) at every
+/// step; laid out by lanes this is a few vector products instead of seven 2-D rotations
+/// (≈ 25 instructions instead of ≈ 170). The sum is in another order than `position`'s, so
+/// the two agree to rounding, not bitwise (tested).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeightMap {
+    /// `p₀.y` (m).
+    pub origin: f64,
+    /// `p_S.y` (dimensionless).
+    pub per_s: f64,
+    /// `w_jx`, the coefficient of sin θ_j (m); lane 7 is zero.
+    pub on_sin: [f64; TRIG_LANES],
+    /// `w_jy`, the coefficient of cos θ_j (m); lane 7 is zero.
+    pub on_cos: [f64; TRIG_LANES],
+}
+
+impl HeightMap {
+    /// The height part of `map`.
+    pub fn new(map: &PointMap) -> Self {
+        let lane = |f: fn(&Vec2) -> f64| {
+            std::array::from_fn(|j| if j < N_SEG { f(&map.coef[j]) } else { 0.0 })
+        };
+        Self {
+            origin: map.origin.y,
+            per_s: map.per_s.y,
+            on_sin: lane(|w| w.x),
+            on_cos: lane(|w| w.y),
+        }
+    }
+
+    /// Height (m) with offset `S` (Phase 1; any value otherwise).
+    #[inline]
+    pub fn height(&self, trig: &Trig, s: f64) -> f64 {
+        let terms: [f64; TRIG_LANES] =
+            std::array::from_fn(|j| self.on_sin[j] * trig.sin[j] + self.on_cos[j] * trig.cos[j]);
+        // Pairwise, as the vector lanes fold.
+        let sum = ((terms[0] + terms[4]) + (terms[2] + terms[6]))
+            + ((terms[1] + terms[5]) + (terms[3] + terms[7]));
+        self.origin + s * self.per_s + sum
     }
 }
 

@@ -336,16 +336,75 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Result<Q> {
-        self.accelerations_trig(phase, &Trig::new(q), qd, moments, s)
+        let mut trig = Trig::PADDING;
+        self.accelerations_and_trig(phase, q, qd, moments, s, &mut trig)
+    }
+
+    /// [`Self::accelerations`], also writing the trigonometry of θ into `trig` (the
+    /// simulator keeps it for the event functions at the same state).
+    ///
+    /// On an x86-64 CPU with AVX2 (checked at run time) the trigonometry and the solve run
+    /// as one function compiled for AVX2: wider vectors and three-operand instructions, and
+    /// no copies of the trigonometry or of θ̈ between layers. The arithmetic is the same
+    /// IEEE operations in the same order (Rust never fuses a multiply and an add by itself),
+    /// so both paths give bitwise the same θ̈ (tested).
+    pub fn accelerations_and_trig(
+        &self,
+        phase: Phase,
+        q: &Q,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+        trig: &mut Trig,
+    ) -> Result<Q> {
+        let mut qdd = Q::zeros();
+        #[cfg(target_arch = "x86_64")]
+        if crate::math::has_avx2() {
+            // SAFETY: the CPU supports AVX2 (run-time check above).
+            let solved = unsafe {
+                self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig, &mut qdd)
+            };
+            return Self::solved(phase, solved, qdd);
+        }
+        let solved = self.accelerations_and_trig_generic(phase, q, qd, moments, s, trig, &mut qdd);
+        Self::solved(phase, solved, qdd)
+    }
+
+    /// [`Self::accelerations_and_trig_avx2`] for any CPU, out of line so that the dispatch
+    /// above stays a few instructions.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)] // the inputs of an evaluation plus its two outputs
+    fn accelerations_and_trig_generic(
+        &self,
+        phase: Phase,
+        q: &Q,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+        trig: &mut Trig,
+        qdd: &mut Q,
+    ) -> bool {
+        *trig = Trig::new_portable(q);
+        self.accelerations_portable(phase, trig, qd, moments, s, qdd)
+    }
+
+    /// [`Self::accelerations_avx2`] for any CPU, out of line (as above).
+    #[inline(never)]
+    fn accelerations_generic(
+        &self,
+        phase: Phase,
+        trig: &Trig,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+        qdd: &mut Q,
+    ) -> bool {
+        self.accelerations_portable(phase, trig, qd, moments, s, qdd)
     }
 
     /// [`Self::accelerations`] with the trigonometry of θ already done (the simulator
-    /// shares it between an evaluation and the event functions at the same state).
-    ///
-    /// On an x86-64 CPU with AVX2 (checked at run time) the same code runs compiled for
-    /// AVX2: wider vectors and three-operand instructions, ≈ 15 % less time. The arithmetic
-    /// is the same IEEE operations in the same order (Rust never fuses a multiply and an add
-    /// by itself), so both paths give bitwise the same θ̈ (tested).
+    /// shares it between an evaluation and the event functions at the same state). AVX2 as
+    /// in [`Self::accelerations_and_trig`].
     pub fn accelerations_trig(
         &self,
         phase: Phase,
@@ -354,12 +413,28 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Result<Q> {
+        let mut qdd = Q::zeros();
         #[cfg(target_arch = "x86_64")]
         if crate::math::has_avx2() {
             // SAFETY: the CPU supports AVX2 (run-time check above).
-            return unsafe { self.accelerations_avx2(phase, trig, qd, moments, s) };
+            let solved = unsafe { self.accelerations_avx2(phase, trig, qd, moments, s, &mut qdd) };
+            return Self::solved(phase, solved, qdd);
         }
-        self.accelerations_portable(phase, trig, qd, moments, s)
+        let solved = self.accelerations_generic(phase, trig, qd, moments, s, &mut qdd);
+        Self::solved(phase, solved, qdd)
+    }
+
+    /// θ̈, or the error for a mass matrix that is not positive definite.
+    #[inline(always)]
+    fn solved(phase: Phase, solved: bool, qdd: Q) -> Result<Q> {
+        if solved {
+            Ok(qdd)
+        } else {
+            Err(GaitError::SingularMassMatrix {
+                t: 0.0,
+                phase: phase.to_string(),
+            })
+        }
     }
 
     /// [`Self::accelerations_portable`] compiled for AVX2.
@@ -376,11 +451,36 @@ impl OnyshkoWinter {
         qd: &Q,
         moments: &Moments,
         s: f64,
-    ) -> Result<Q> {
-        self.accelerations_portable(phase, trig, qd, moments, s)
+        qdd: &mut Q,
+    ) -> bool {
+        self.accelerations_portable(phase, trig, qd, moments, s, qdd)
     }
 
-    /// The body of [`Self::accelerations_trig`], inlined into each compiled variant.
+    /// [`Trig::new_portable`] then [`Self::accelerations_portable`], compiled for AVX2 as
+    /// one function.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[doc(hidden)]
+    #[allow(clippy::too_many_arguments)] // the inputs of an evaluation plus its two outputs
+    pub unsafe fn accelerations_and_trig_avx2(
+        &self,
+        phase: Phase,
+        q: &Q,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+        trig: &mut Trig,
+        qdd: &mut Q,
+    ) -> bool {
+        *trig = Trig::new_portable(q);
+        self.accelerations_portable(phase, trig, qd, moments, s, qdd)
+    }
+
+    /// The body of every variant, inlined into each: θ̈ into `qdd`; `false` if the mass
+    /// matrix is not positive definite (`qdd` then holds partial values).
     #[inline(always)]
     #[doc(hidden)]
     pub fn accelerations_portable(
@@ -390,7 +490,8 @@ impl OnyshkoWinter {
         qd: &Q,
         moments: &Moments,
         s: f64,
-    ) -> Result<Q> {
+        qdd: &mut Q,
+    ) -> bool {
         let qd: [f64; N_SEG] = (*qd).into();
         let mut a = [[0.0; LANES]; N_SEG];
         let mut b: [f64; N_SEG] = self.moment_forces(phase, moments).into();
@@ -420,14 +521,8 @@ impl OnyshkoWinter {
             Phase::HeelPivot | Phase::ToePivot if arrow => solve_arrow::<3>(&a, &mut b),
             Phase::HeelPivot | Phase::ToePivot => cholesky_solve_block::<7>(&a, &mut b, 0),
         };
-        if solved {
-            Ok(Q::from(b))
-        } else {
-            Err(GaitError::SingularMassMatrix {
-                t: 0.0,
-                phase: phase.to_string(),
-            })
-        }
+        qdd.copy_from_slice(&b);
+        solved
     }
 
     /// θ̈ by the straightforward route: nalgebra's `[a_ij]`, `b` and `Cholesky`. The

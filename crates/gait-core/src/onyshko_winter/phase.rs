@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::chain::{ChainCoefficients, PointMap, N_SEG};
+use super::chain::{ChainCoefficients, HeightMap, PointMap, N_SEG};
 use super::foot::FootGeometry;
 use super::params::Params;
 use crate::error::{GaitError, Result};
@@ -202,6 +202,8 @@ pub struct PhaseLayout {
     pub phase: Phase,
     /// Every named point, indexed by [`Point::index`].
     pub points: [PointMap; N_POINTS],
+    /// The heights of the same points, for the event functions.
+    pub heights: [HeightMap; N_POINTS],
     /// Segment masses m_j (kg), θ1…θ7 order.
     pub masses: [f64; N_SEG],
     /// Rotational inertias of the free segments (0 for a segment held fixed).
@@ -250,6 +252,7 @@ impl PhaseLayout {
         Self {
             phase,
             points,
+            heights: points.map(|p| HeightMap::new(&p)),
             masses,
             inertias,
             coefficients,
@@ -260,6 +263,11 @@ impl PhaseLayout {
     /// The map of one named point.
     pub fn point(&self, point: Point) -> &PointMap {
         &self.points[point.index()]
+    }
+
+    /// The height map of one named point.
+    pub fn height(&self, point: Point) -> &HeightMap {
+        &self.heights[point.index()]
     }
 }
 

@@ -430,13 +430,42 @@ fn avx2_and_portable_paths_agree_bitwise() {
                 let wide = unsafe { Trig::new_avx2(&q) };
                 assert_eq!(portable.sin.map(f64::to_bits), wide.sin.map(f64::to_bits));
                 assert_eq!(portable.cos.map(f64::to_bits), wide.cos.map(f64::to_bits));
-                let a = m
-                    .accelerations_portable(phase, &portable, &qd, &mo, 0.31)
-                    .unwrap();
+                let (mut a, mut b, mut c) = (Q::zeros(), Q::zeros(), Q::zeros());
+                assert!(m.accelerations_portable(phase, &portable, &qd, &mo, 0.31, &mut a));
                 // SAFETY: AVX2 checked above.
-                let b = unsafe { m.accelerations_avx2(phase, &portable, &qd, &mo, 0.31) }.unwrap();
+                assert!(unsafe { m.accelerations_avx2(phase, &portable, &qd, &mo, 0.31, &mut b) });
+                let mut fused = Trig::PADDING;
+                // SAFETY: AVX2 checked above.
+                assert!(unsafe {
+                    m.accelerations_and_trig_avx2(phase, &q, &qd, &mo, 0.31, &mut fused, &mut c)
+                });
                 assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "phase {phase}");
+                assert_eq!(a.map(f64::to_bits), c.map(f64::to_bits), "phase {phase}");
+                assert_eq!(portable.sin.map(f64::to_bits), fused.sin.map(f64::to_bits));
+                assert_eq!(portable.cos.map(f64::to_bits), fused.cos.map(f64::to_bits));
             }
         }
     }
+}
+
+/// The lane-wise heights the event functions use equal the y of the 2-D positions for every
+/// named point in every phase, at 1 000 random states each. Both sum the same ≤ 16 products
+/// of magnitude ≤ 1 m in another order: rounding ≤ 16 ulps of 1 m ≈ 3.6e-15, so 1e-14.
+#[test]
+fn heights_equal_the_positions_y() {
+    let m = model();
+    let mut rng = SplitMix(5);
+    let mut worst: f64 = 0.0;
+    for phase in Phase::ALL {
+        let layout = m.layout(phase);
+        for _ in 0..1000 {
+            let (q, _) = rng.state(1.0, 0.0);
+            let trig = Trig::new(&q);
+            for (map, height) in layout.points.iter().zip(&layout.heights) {
+                let d = (map.position(&trig, 0.31).y - height.height(&trig, 0.31)).abs();
+                worst = worst.max(d);
+            }
+        }
+    }
+    assert!(worst <= 1e-14, "worst {worst:e}");
 }

@@ -456,3 +456,47 @@ fn default_walk_reports_each_step() {
     );
     assert_eq!(w.steps[1].0.t0, w.steps[0].1.summary.step_time);
 }
+
+/// Stopping DOPRI5 at the moment table's knots (`stop_at_breakpoints`, the default) on the
+/// shipped step, against a converged reference (rtol 1e-12, knots honoured; RK4 at h = 1e-4
+/// agrees with it to 4e-9 s): at rtol 1e-8 every event lands closer to its converged time
+/// and fewer evaluations are spent. Measured: LHS error 1.1e-7 s with 2 426 evaluations,
+/// against 6.3e-6 s with 3 476 stepping across the knots. The bounds leave room for a
+/// last-bit change (a factor 3 on the error and 20 % on the count).
+#[test]
+fn dopri5_stopped_at_the_knots_is_cheaper_and_more_accurate() {
+    let sc = Scenario::normal_walking().unwrap();
+    let with = |rtol: f64, stop: bool| {
+        let mut sc = sc.clone();
+        sc.options.integrator = IntegratorChoice::Dopri5 {
+            rtol,
+            atol: rtol * 1e-2,
+            h_max: 5e-3,
+        };
+        sc.options.stop_at_breakpoints = stop;
+        let s = run(&sc);
+        assert_eq!(s.status, Status::Completed, "{}", s.event_table());
+        let times: Vec<f64> = STEP_EVENTS.iter().map(|k| event(&s, *k)).collect();
+        (times, s.n_rhs)
+    };
+    let (reference, _) = with(1e-12, true);
+    let worst = |times: &[f64]| {
+        times
+            .iter()
+            .zip(&reference)
+            .map(|(t, r)| (t - r).abs())
+            .fold(0.0, f64::max)
+    };
+    let (stopped, n_stopped) = with(1e-8, true);
+    let (across, n_across) = with(1e-8, false);
+    let (err_stopped, err_across) = (worst(&stopped), worst(&across));
+    assert!(err_stopped < 3.3e-7, "stopped at knots: {err_stopped:e} s");
+    assert!(
+        err_across > 10.0 * err_stopped,
+        "{err_across:e} vs {err_stopped:e}"
+    );
+    assert!(
+        n_stopped < 2_900 && n_stopped < n_across,
+        "{n_stopped} vs {n_across}"
+    );
+}

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::fourier::{fundamental, FourierJoint};
-use super::perturbation::Perturbation;
+use super::perturbation::{Perturbation, Window};
 use super::table::MomentTable;
 use crate::error::{GaitError, Result};
 use crate::onyshko_winter::{Moments, Phase, MOMENT_NAMES, N_MOMENTS};
@@ -223,6 +223,53 @@ impl MomentSchedule {
             }
         }
         Ok(())
+    }
+
+    /// The first time after `t` (s) at which the schedule, evaluated as [`Self::at`] is in
+    /// `phase`, is not smooth: a table knot, or the edge of a perturbation's time window;
+    /// `∞` if there is none. Adaptive integrators stop there (their error estimates assume
+    /// a smooth right-hand side); a window's phase edges are phase changes, which the
+    /// simulator handles anyway.
+    pub fn next_breakpoint(&self, t: f64, phase: Phase, phase_start: f64) -> f64 {
+        match self {
+            Self::Constant { .. } | Self::Fourier { .. } => f64::INFINITY,
+            Self::Table(table) => table.next_knot_time(t),
+            Self::PerPhase {
+                phases,
+                relative_time,
+            } => {
+                let inner = &phases[phase.index().min(3)];
+                if *relative_time {
+                    // Back in absolute time a breakpoint can round onto `t`: then it is
+                    // passed, and the next one is asked for (each answer is later).
+                    let mut tau = t - phase_start;
+                    loop {
+                        let next = inner.next_breakpoint(tau, phase, 0.0);
+                        if !next.is_finite() || next + phase_start > t {
+                            return next + phase_start;
+                        }
+                        tau = next;
+                    }
+                } else {
+                    inner.next_breakpoint(t, phase, phase_start)
+                }
+            }
+            Self::Perturbed {
+                base,
+                perturbations,
+            } => {
+                let passed = t + 4.0 * f64::EPSILON * t.abs().max(1.0);
+                perturbations
+                    .iter()
+                    .filter_map(|p| match p.window {
+                        Window::Time { start, end } => {
+                            [start, end].into_iter().find(|&edge| edge > passed)
+                        }
+                        Window::Always | Window::Phase(_) => None,
+                    })
+                    .fold(base.next_breakpoint(t, phase, phase_start), f64::min)
+            }
+        }
     }
 
     /// The moments (N·m) at time `t` (s) in `phase`, which began at `phase_start` (s).

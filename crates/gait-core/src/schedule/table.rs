@@ -310,6 +310,23 @@ impl MomentTable {
         self.at_knot_coordinate(self.time_base.to_table(t))
     }
 
+    /// The first knot after time `t` (s), as a time (s); `∞` after the last knot. Between
+    /// knots the table is one polynomial; at a knot its highest derivative jumps (the third
+    /// for cubic, the first for linear), which an adaptive integrator should not step across.
+    ///
+    /// Knots that round to within a few ulps of `t` count as passed, so that the time an
+    /// integrator stopped at is never returned again.
+    pub fn next_knot_time(&self, t: f64) -> f64 {
+        let x = self.time_base.to_table(t);
+        let after = self.x.partition_point(|&k| k <= x);
+        let passed = t + 4.0 * f64::EPSILON * t.abs().max(1.0);
+        self.x[after..]
+            .iter()
+            .map(|&k| self.time_base.to_seconds(k))
+            .find(|&tk| tk > passed)
+            .unwrap_or(f64::INFINITY)
+    }
+
     /// Moments (N·m) at table coordinate `x` (s or %), holding the end rows outside.
     pub fn at_knot_coordinate(&self, x: f64) -> Moments {
         let (Some(&x_first), Some(&x_last)) = (self.x.first(), self.x.last()) else {

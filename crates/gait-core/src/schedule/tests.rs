@@ -969,3 +969,95 @@ fn schedule_is_send_and_sync() {
     assert_send_sync::<MomentSchedule>();
     assert_send_sync::<MomentTable>();
 }
+
+/// The breakpoints an adaptive integrator stops at: every knot after `t` (not `t` itself,
+/// nor a knot a rounding away from it), in seconds for both time bases; ∞ after the last;
+/// table knots shifted by a phase-relative start; perturbation window edges merged in.
+#[test]
+fn breakpoints_are_the_knots_and_window_edges_after_t() {
+    let knots = [0.0, 0.1, 0.25, 0.4];
+    let tab = table(Interpolation::CubicSpline, &knots, linear_fn);
+    assert_eq!(tab.next_knot_time(-1.0), 0.0);
+    assert_eq!(tab.next_knot_time(0.0), 0.1);
+    assert_eq!(tab.next_knot_time(0.05), 0.1);
+    assert_eq!(tab.next_knot_time(0.1), 0.25);
+    // One ulp short of a knot counts as on it: an integrator that stopped there by a
+    // rounded time is not sent back to it.
+    assert_eq!(tab.next_knot_time(0.25 - f64::EPSILON / 4.0), 0.4);
+    assert_eq!(tab.next_knot_time(0.4), f64::INFINITY);
+    assert_eq!(tab.next_knot_time(f64::NAN), f64::INFINITY);
+
+    // Percent knots 0, 50, 100 of a 0.8 s step: 0, 0.4, 0.8 s.
+    let text = include_str!("testdata/percent.csv");
+    let pct = MomentTable::from_csv_reader(
+        text.as_bytes(),
+        "percent.csv",
+        Interpolation::Linear,
+        Some(0.8),
+    )
+    .unwrap();
+    let times: Vec<f64> = pct
+        .knots()
+        .iter()
+        .map(|&x| pct.time_base().to_seconds(x))
+        .collect();
+    let mut t: f64 = -1.0;
+    let mut visited = Vec::new();
+    while t.is_finite() {
+        t = pct.next_knot_time(t);
+        visited.push(t);
+    }
+    assert_eq!(visited.len(), times.len() + 1, "{visited:?}");
+    for (v, k) in visited.iter().zip(&times) {
+        assert!((v - k).abs() <= 1e-15, "{v} vs {k}");
+    }
+
+    // Phase-relative: Phase 3 began at 0.3 s, so its table's knots are at 0.3 + knots.
+    let c = |m| MomentSchedule::Constant { moments: [m; 6] };
+    let phased = MomentSchedule::per_phase(
+        [c(1.0), c(2.0), MomentSchedule::Table(tab.clone()), c(4.0)],
+        true,
+    )
+    .unwrap();
+    assert_eq!(
+        phased.next_breakpoint(0.31, Phase::HeelPivot, 0.3),
+        f64::INFINITY
+    );
+    assert_eq!(
+        phased.next_breakpoint(0.31, Phase::FootFlat, 0.3),
+        0.3 + 0.1
+    );
+    let on_knot = 0.3 + 0.1;
+    assert_eq!(
+        phased.next_breakpoint(on_knot, Phase::FootFlat, 0.3),
+        0.3 + 0.25
+    );
+
+    // A time window adds its two edges; a phase window none.
+    let windowed = MomentSchedule::Table(tab)
+        .perturbed(vec![
+            Perturbation {
+                joint: 0,
+                window: Window::Time {
+                    start: 0.12,
+                    end: 0.2,
+                },
+                scale: 2.0,
+                offset: 0.0,
+            },
+            Perturbation {
+                joint: 1,
+                window: Window::Phase(Phase::FootFlat),
+                scale: 2.0,
+                offset: 0.0,
+            },
+        ])
+        .unwrap();
+    let mut t: f64 = 0.0;
+    let mut stops = Vec::new();
+    while t.is_finite() {
+        t = windowed.next_breakpoint(t, Phase::FootFlat, 0.0);
+        stops.push(t);
+    }
+    assert_eq!(stops, [0.1, 0.12, 0.2, 0.25, 0.4, f64::INFINITY]);
+}

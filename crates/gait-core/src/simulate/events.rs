@@ -120,14 +120,14 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
                     model.right_foot_moment_about_toe_trig(trig, &qd, &qdd, &moments)
                 })
             }
-            EventKind::LeftHeelStrike => sys.point(Point::LeftHeel, y).y,
+            EventKind::LeftHeelStrike => sys.height(Point::LeftHeel, y),
             EventKind::FallHatTilt => {
                 self.fall.max_hat_tilt - (q[3] - std::f64::consts::FRAC_PI_2).abs()
             }
-            EventKind::FallHipLow => sys.point(Point::RightHip, y).y - self.fall.min_hip_height,
+            EventKind::FallHipLow => sys.height(Point::RightHip, y) - self.fall.min_hip_height,
             EventKind::FallKneeBelowFloor => {
-                let r = sys.point(Point::RightKnee, y).y;
-                let l = sys.point(Point::LeftKnee, y).y;
+                let r = sys.height(Point::RightKnee, y);
+                let l = sys.height(Point::LeftKnee, y);
                 r.min(l)
             }
             // θ2, θ3 (right shank, thigh), θ5, θ6 (left thigh, shank).
@@ -138,7 +138,7 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
                     .fold(f64::INFINITY, f64::min)
             }),
             EventKind::RightReactionNegative => sys.floor_reactions(t, y)?.right.y,
-            EventKind::LeftToeBelowFloor => sys.point(Point::LeftToe, y).y,
+            EventKind::LeftToeBelowFloor => sys.height(Point::LeftToe, y),
         })
     }
 }

@@ -93,13 +93,18 @@ impl IntegratorChoice {
     }
 
     /// The DOPRI5 options this choice stands for.
-    pub(crate) fn dopri5_options(&self, max_steps: u64) -> Dopri5Options {
+    pub(crate) fn dopri5_options(
+        &self,
+        max_steps: u64,
+        stop_at_breakpoints: bool,
+    ) -> Dopri5Options {
         match *self {
             IntegratorChoice::Dopri5 { rtol, atol, h_max } => Dopri5Options {
                 rtol,
                 atol,
                 h_max: Some(h_max),
                 max_steps,
+                stop_at_breakpoints,
                 ..Dopri5Options::default()
             },
             IntegratorChoice::Dopri5Fixed { h } => Dopri5Options {
@@ -205,6 +210,14 @@ pub struct SimOptions {
     /// Diagnostic events (negative vertical reaction at a pin, swing toe below the floor)
     /// end the step with [`super::Status::Fell`] when true. Default false (reported only).
     pub strict_contacts: bool,
+    /// DOPRI5 (adaptive) ends a step at every knot of a tabulated moment input and at the
+    /// edges of a perturbation's time window, where the input is not smooth and the error
+    /// estimate of a step across it is wrong. Default true. On the default step at rtol
+    /// 1e-8 it takes 2 426 instead of 3 476 evaluations, and LHS lands within 1e-7 s of
+    /// the converged time instead of 6e-6 s; the price is at least one step per knot
+    /// interval, so loose tolerances cost more (rtol 1e-6: 1 784 instead of 1 208
+    /// evaluations, for 4.5e-6 s instead of 1.3e-4 s). Fixed-step methods keep their grid.
+    pub stop_at_breakpoints: bool,
 }
 
 impl Default for SimOptions {
@@ -221,6 +234,7 @@ impl Default for SimOptions {
             wall_clock_budget: None,
             track_peak_grf: true,
             strict_contacts: false,
+            stop_at_breakpoints: true,
         }
     }
 }

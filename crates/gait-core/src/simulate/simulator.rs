@@ -106,8 +106,11 @@ pub fn simulate_with_feedback(
             Ok(run(&mut integ, model, schedule, feedback, initial, options))
         }
         IntegratorChoice::Dopri5 { .. } | IntegratorChoice::Dopri5Fixed { .. } => {
-            let mut integ =
-                Dopri5::<NY>::new(options.integrator.dopri5_options(options.max_steps))?;
+            let mut integ = Dopri5::<NY>::new(
+                options
+                    .integrator
+                    .dopri5_options(options.max_steps, options.stop_at_breakpoints),
+            )?;
             Ok(run(&mut integ, model, schedule, feedback, initial, options))
         }
     }

@@ -75,6 +75,9 @@ struct Cache {
     accelerations: RefCell<Option<(f64, State, Q, Moments)>>,
     trig: RefCell<Option<(Q, Trig)>>,
     reactions: RefCell<Option<(f64, State, FloorReactions)>>,
+    /// `t → ` the schedule's moments: RK4's two middle stages share a time, and the
+    /// schedule does not depend on the state.
+    scheduled: RefCell<Option<(f64, Moments)>>,
     /// Wall-clock deadline and the budget it came from (s).
     deadline: Cell<Option<(std::time::Instant, f64)>>,
     /// Right-hand-side evaluations, for checking the deadline every 64th.
@@ -185,6 +188,13 @@ impl<'a> PhaseSystem<'a> {
         self.with_trig(y, |trig| map.position(trig, self.s))
     }
 
+    /// Height of a named point at `y` (m): [`Self::point`]'s y, to rounding.
+    #[inline]
+    pub fn height(&self, point: Point, y: &State) -> f64 {
+        let map = self.model.layout(self.phase).height(point);
+        self.with_trig(y, |trig| map.height(trig, self.s))
+    }
+
     /// The joint moments at `(t, y)`: the schedule's, plus the feedback's if there is one.
     /// From the cache when θ̈ was just computed there (the RHO criterion needs both).
     #[inline]
@@ -199,7 +209,17 @@ impl<'a> PhaseSystem<'a> {
 
     #[inline]
     fn moments_uncached(&self, t: f64, y: &State) -> Moments {
-        let scheduled = self.schedule.at(t, self.phase, self.phase_start);
+        let scheduled = {
+            let mut cache = self.cache.scheduled.borrow_mut();
+            match &*cache {
+                Some((t_last, moments)) if *t_last == t => *moments,
+                _ => {
+                    let moments = self.schedule.at(t, self.phase, self.phase_start);
+                    *cache = Some((t, moments));
+                    moments
+                }
+            }
+        };
         match self.feedback {
             None => scheduled,
             Some(feedback) => {
@@ -225,23 +245,40 @@ impl<'a> PhaseSystem<'a> {
             }
         }
         let moments = self.moments_uncached(t, y);
-        let qdd = self
-            .with_trig(y, |trig| {
-                self.model
-                    .accelerations_trig(self.phase, trig, &qd, &moments, self.s)
-            })
-            .map_err(|e| match e {
-                crate::GaitError::SingularMassMatrix { phase, .. } => {
-                    crate::GaitError::SingularMassMatrix { t, phase }
+        let qdd = {
+            // The trigonometry from the cache if an event function just did it here;
+            // otherwise computed with θ̈ in one call, straight into the cache. The borrow
+            // ends with this block; the model does not look at the cache.
+            let mut cache = self.cache.trig.borrow_mut();
+            match &mut *cache {
+                Some((q_last, trig)) if *q_last == q => self
+                    .model
+                    .accelerations_trig(self.phase, trig, &qd, &moments, self.s),
+                _ => {
+                    let (_, trig) = cache.insert((q, Trig::PADDING));
+                    self.model
+                        .accelerations_and_trig(self.phase, &q, &qd, &moments, self.s, trig)
                 }
-                other => other,
-            })?;
+            }
+        }
+        .map_err(|e| match e {
+            crate::GaitError::SingularMassMatrix { phase, .. } => {
+                crate::GaitError::SingularMassMatrix { t, phase }
+            }
+            other => other,
+        })?;
         *self.cache.accelerations.borrow_mut() = Some((t, *y, qdd, moments));
         Ok((q, qd, qdd))
     }
 }
 
 impl OdeSystem<NY> for PhaseSystem<'_> {
+    /// The schedule's next knot or window edge ([`MomentSchedule::next_breakpoint`]).
+    fn breakpoint_after(&self, t: f64) -> f64 {
+        self.schedule
+            .next_breakpoint(t, self.phase, self.phase_start)
+    }
+
     #[inline]
     fn rhs(&mut self, t: f64, y: &State, dydt: &mut State) -> Result<()> {
         self.check_limits(t)?;

@@ -326,6 +326,7 @@ class _ScenarioOptions(TypedDict):
     record_dt: float | None | Literal["none"]
     impact: _Impact
     strict_contacts: bool
+    stop_at_breakpoints: bool
     event_tol: float
     max_steps: int
     max_events: int
@@ -336,8 +337,10 @@ class Scenario:
     """Body (Table A1), initial state, moment schedule and options. Immutable.
 
     Keyword options of ``simulate`` / ``with_options``: ``integrator, rtol, atol, h, h_max,
-    t_max, record_dt, impact, strict_contacts, max_events, wall_clock_budget``; the others
-    keep the scenario's values."""
+    t_max, record_dt, impact, strict_contacts, stop_at_breakpoints, max_events,
+    wall_clock_budget``; the others keep the scenario's values. ``stop_at_breakpoints``
+    (default True): DOPRI5 ends a step at every knot of a tabulated moment input and at
+    the edges of a perturbation's time window."""
 
     @staticmethod
     def normal_walking() -> Scenario: ...
