@@ -18,14 +18,29 @@ pub fn unit(t: Real) -> Vec2 {
     Vec2::new(t.cos(), t.sin())
 }
 
-/// Whether the CPU has AVX2 (x86-64; detected once by `std`, then a load and a test). The
-/// hot paths that are worth it ([`crate::onyshko_winter::OnyshkoWinter::accelerations_trig`],
-/// [`crate::onyshko_winter::chain::Trig::new`]) are compiled twice and pick a variant
-/// with it; the wheel and the library stay runnable on any x86-64.
+/// Whether the CPU has AVX2 and FMA (x86-64; detected once by `std`, then a load and a
+/// test; every AVX2 CPU made has FMA too). The hot paths that are worth it
+/// ([`crate::onyshko_winter::OnyshkoWinter::accelerations_trig`],
+/// [`crate::onyshko_winter::chain::Trig::new`]) are compiled twice and pick a variant with
+/// it; the wheel and the library stay runnable on any x86-64.
 #[cfg(target_arch = "x86_64")]
 #[inline]
-pub fn has_avx2() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
+pub fn has_avx2_fma() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
+
+/// `a·b + c`: one fused multiply-add (a single rounding) when `FUSED`, else a product and a
+/// sum. The hot paths take `FUSED` as a parameter: `true` only inside functions compiled
+/// with the `fma` target feature, where it is one instruction (elsewhere `mul_add` would be
+/// a slow library call). Rust never fuses by itself, so each variant's arithmetic is what
+/// its source says.
+#[inline(always)]
+pub fn madd<const FUSED: bool>(a: Real, b: Real, c: Real) -> Real {
+    if FUSED {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
 }
 
 /// `(sin x, cos x)` with one shared argument reduction.
@@ -42,7 +57,7 @@ pub fn sin_cos(x: Real) -> (Real, Real) {
     if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
-    let (s, c) = sin_cos_reduced(x);
+    let (s, c) = sin_cos_reduced::<false>(x);
     (Real::from_bits(s), Real::from_bits(c))
 }
 
@@ -53,19 +68,28 @@ pub fn sin_cos(x: Real) -> (Real, Real) {
 /// `|x| ≥ 1e5`.
 #[inline(always)]
 pub fn sin_cos_array<const N: usize>(x: &[Real; N]) -> ([Real; N], [Real; N]) {
+    sin_cos_array_with::<false, N>(x)
+}
+
+/// [`sin_cos_array`] with the kernels' multiply-adds fused when `FUSED` (see [`madd`]):
+/// within an ulp or two of the unfused values (tested against libm), and shorter chains of
+/// dependent operations.
+#[inline(always)]
+pub fn sin_cos_array_with<const FUSED: bool, const N: usize>(
+    x: &[Real; N],
+) -> ([Real; N], [Real; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
     // `|x| < 1e5` is false for NaN too; `&` (not `&&`, not `any`) keeps the check
     // branch-free, one vector compare instead of a compare-and-branch per element.
-    let in_range = x.iter().fold(true, |ok, v| ok & (v.abs() < 1e5));
-    if !in_range {
+    if x.iter().any(|v| v.is_nan() || v.abs() >= 1e5) {
         for i in 0..N {
             (sin[i], cos[i]) = sin_cos(x[i]);
         }
         return (sin, cos);
     }
     for i in 0..N {
-        let (s, c) = sin_cos_reduced(x[i]);
+        let (s, c) = sin_cos_reduced::<FUSED>(x[i]);
         sin[i] = Real::from_bits(s);
         cos[i] = Real::from_bits(c);
     }
@@ -74,7 +98,7 @@ pub fn sin_cos_array<const N: usize>(x: &[Real; N]) -> ([Real; N], [Real; N]) {
 
 /// The kernel of [`sin_cos`] for a finite `|x| < 1e5`: the bit patterns of (sin x, cos x).
 #[inline(always)]
-fn sin_cos_reduced(x: Real) -> (u64, u64) {
+fn sin_cos_reduced<const FUSED: bool>(x: Real) -> (u64, u64) {
     const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.570_796_326_734_125_6;
     const PIO2_1T: f64 = 6.077_100_506_506_192e-11;
@@ -95,13 +119,21 @@ fn sin_cos_reduced(x: Real) -> (u64, u64) {
     // The low bits of the shifted mantissa are the quadrant k mod 4 (two's complement).
     let quadrant = shifted.to_bits();
     let k = shifted - ROUND;
-    let r = (x - k * PIO2_1) - k * PIO2_1T;
+    // k·PIO2_1 is exact (PIO2_1 has 33 significant bits), so fusing the first product
+    // changes nothing; the second is the small correction.
+    let r = madd::<FUSED>(-k, PIO2_1T, madd::<FUSED>(-k, PIO2_1, x));
     let z = r * r;
-    let sin_r = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    let horner = |c: [f64; 6]| {
+        let p = madd::<FUSED>(z, c[5], c[4]);
+        let p = madd::<FUSED>(z, p, c[3]);
+        let p = madd::<FUSED>(z, p, c[2]);
+        let p = madd::<FUSED>(z, p, c[1]);
+        madd::<FUSED>(z, p, c[0])
+    };
+    let sin_r = madd::<FUSED>(r * z, horner([S1, S2, S3, S4, S5, S6]), r);
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    let cos_r =
-        w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
+    let cos_r = w + madd::<FUSED>(z * z, horner([C1, C2, C3, C4, C5, C6]), (1.0 - w) - hz);
     // Odd quadrant: (sin, cos) = (cos_r, −sin_r); quadrants 2 and 3: both negated.
     let odd = 0u64.wrapping_sub(quadrant & 1);
     let (sin_bits, cos_bits) = (sin_r.to_bits(), cos_r.to_bits());
@@ -137,6 +169,25 @@ mod tests {
         assert!(worst <= 2.3e-16, "worst {worst:e}");
         assert!(super::sin_cos(f64::NAN).0.is_nan());
         assert_eq!(super::sin_cos(1e300), 1e300f64.sin_cos());
+    }
+
+    /// The fused kernel (as the AVX2 + FMA build runs it; `mul_add` is exact everywhere)
+    /// is as close to libm as the unfused one, over [−50, 50] (2·10⁵ points).
+    #[test]
+    fn fused_sin_cos_matches_libm() {
+        let n = 200_001;
+        let mut worst: f64 = 0.0;
+        for i in 0..n / 8 {
+            let x: [f64; 8] = std::array::from_fn(|k| {
+                -50.0 + 100.0 * f64::from(i * 8 + k as i32) / f64::from(n - 1)
+            });
+            let (s, c) = super::sin_cos_array_with::<true, 8>(&x);
+            for k in 0..8 {
+                let (s0, c0) = x[k].sin_cos();
+                worst = worst.max((s[k] - s0).abs()).max((c[k] - c0).abs());
+            }
+        }
+        assert!(worst <= 2.3e-16, "worst {worst:e}");
     }
 
     /// The branch-free array form gives bitwise the scalar values, also on the fallback

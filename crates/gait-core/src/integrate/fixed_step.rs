@@ -62,7 +62,10 @@ pub(crate) struct FixedStep<const N: usize> {
     /// f(t, y), the first stage of the next step.
     f: Vector<N>,
     ready: bool,
-    last: Option<HermiteStep<N>>,
+    /// The last accepted step, if `has_last` (a plain field written in place: an
+    /// `Option` of the whole step would be rebuilt and copied, ≈ 460 bytes, every step).
+    last: HermiteStep<N>,
+    has_last: bool,
     stats: Stats,
 }
 
@@ -83,7 +86,15 @@ impl<const N: usize> FixedStep<N> {
             y: Vector::zeros(),
             f: Vector::zeros(),
             ready: false,
-            last: None,
+            last: HermiteStep {
+                t0: 0.0,
+                t1: 0.0,
+                y0: Vector::zeros(),
+                y1: Vector::zeros(),
+                f0: Vector::zeros(),
+                f1: Vector::zeros(),
+            },
+            has_last: false,
             stats: Stats::default(),
         })
     }
@@ -99,7 +110,7 @@ impl<const N: usize> FixedStep<N> {
         y0: &Vector<N>,
     ) -> Result<()> {
         self.ready = false;
-        self.last = None;
+        self.has_last = false;
         let f0 = initial_derivative(sys, t0, y0, &mut self.stats)?;
         self.t_grid0 = t0;
         self.n = 0;
@@ -156,14 +167,13 @@ impl<const N: usize> FixedStep<N> {
         }
 
         let t_old = self.t;
-        self.last = Some(HermiteStep {
-            t0: t_old,
-            t1: t_new,
-            y0: self.y,
-            y1: y_new,
-            f0: self.f,
-            f1: f_new,
-        });
+        let last = &mut self.last;
+        (last.t0, last.t1) = (t_old, t_new);
+        last.y0 = self.y;
+        last.y1 = y_new;
+        last.f0 = self.f;
+        last.f1 = f_new;
+        self.has_last = true;
         if on_grid {
             self.n += 1;
         } else {
@@ -191,11 +201,14 @@ impl<const N: usize> FixedStep<N> {
     }
 
     pub(crate) fn last_step(&self) -> Option<(f64, f64)> {
-        self.last.as_ref().map(|s| (s.t0, s.t1))
+        self.has_last.then_some((self.last.t0, self.last.t1))
     }
 
     pub(crate) fn interpolate(&self, t: f64) -> Result<Vector<N>> {
-        let s = self.last.as_ref().ok_or_else(|| not_ready("interpolate"))?;
+        if !self.has_last {
+            return Err(not_ready("interpolate"));
+        }
+        let s = &self.last;
         check_in_step(t, s.t0, s.t1)?;
         Ok(s.eval(t))
     }

@@ -50,36 +50,38 @@ impl Trig {
         sin: [0.0; TRIG_LANES],
     };
 
-    /// The seven `sin_cos` side by side ([`crate::math::sin_cos_array`]); compiled for AVX2
-    /// too and picked at run time (bitwise the same values, tested).
+    /// The seven `sin_cos` side by side ([`crate::math::sin_cos_array`]); on a CPU with
+    /// AVX2 and FMA, compiled for them with the multiply-adds fused (within an ulp or two
+    /// of the portable values, tested), picked at run time.
     #[inline]
     pub fn new(theta: &crate::math::Vector<N_SEG>) -> Self {
         #[cfg(target_arch = "x86_64")]
-        if crate::math::has_avx2() {
-            // SAFETY: the CPU supports AVX2 (run-time check above).
+        if crate::math::has_avx2_fma() {
+            // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
             return unsafe { Self::new_avx2(theta) };
         }
-        Self::new_portable(theta)
+        Self::new_portable::<false>(theta)
     }
 
-    /// [`Self::new_portable`] compiled for AVX2.
+    /// [`Self::new_portable`] compiled for AVX2 and FMA, fused.
     ///
     /// # Safety
-    /// The CPU must support AVX2.
+    /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     #[doc(hidden)]
     pub unsafe fn new_avx2(theta: &crate::math::Vector<N_SEG>) -> Self {
-        Self::new_portable(theta)
+        Self::new_portable::<true>(theta)
     }
 
-    /// The body of [`Self::new`], inlined into each compiled variant.
+    /// The body of [`Self::new`], inlined into each compiled variant; `FUSED` as in
+    /// [`crate::math::madd`].
     #[inline(always)]
     #[doc(hidden)]
-    pub fn new_portable(theta: &crate::math::Vector<N_SEG>) -> Self {
+    pub fn new_portable<const FUSED: bool>(theta: &crate::math::Vector<N_SEG>) -> Self {
         let lanes: [f64; TRIG_LANES] =
             std::array::from_fn(|j| if j < N_SEG { theta[j] } else { 0.0 });
-        let (sin, cos) = crate::math::sin_cos_array(&lanes);
+        let (sin, cos) = crate::math::sin_cos_array_with::<FUSED, TRIG_LANES>(&lanes);
         Self { cos, sin }
     }
 

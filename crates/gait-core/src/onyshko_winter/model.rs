@@ -71,7 +71,7 @@ impl Energy {
 }
 
 /// Floor reactions (N), the force the floor exerts on the body at each contact.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
 pub struct FloorReactions {
     /// On the right foot: at the heel (phases 1–2), the whole foot (3), the toe (4).
     pub right: Vec2,
@@ -336,18 +336,49 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Result<Q> {
+        let mut qdd = Q::zeros();
+        #[cfg(target_arch = "x86_64")]
+        if crate::math::has_avx2_fma() {
+            // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
+            let solved = unsafe { self.accelerations_q_avx2(phase, q, qd, moments, s, &mut qdd) };
+            return Self::solved(phase, solved, qdd);
+        }
         let mut trig = Trig::PADDING;
-        self.accelerations_and_trig(phase, q, qd, moments, s, &mut trig)
+        let solved =
+            self.accelerations_and_trig_generic(phase, q, qd, moments, s, &mut trig, &mut qdd);
+        Self::solved(phase, solved, qdd)
+    }
+
+    /// [`Self::accelerations`] compiled for AVX2 and FMA, fused: one call, the trigonometry
+    /// kept in registers.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[doc(hidden)]
+    pub unsafe fn accelerations_q_avx2(
+        &self,
+        phase: Phase,
+        q: &Q,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+        qdd: &mut Q,
+    ) -> bool {
+        let trig = Trig::new_portable::<true>(q);
+        self.accelerations_portable::<true>(phase, &trig, qd, moments, s, qdd)
     }
 
     /// [`Self::accelerations`], also writing the trigonometry of θ into `trig` (the
     /// simulator keeps it for the event functions at the same state).
     ///
-    /// On an x86-64 CPU with AVX2 (checked at run time) the trigonometry and the solve run
-    /// as one function compiled for AVX2: wider vectors and three-operand instructions, and
-    /// no copies of the trigonometry or of θ̈ between layers. The arithmetic is the same
-    /// IEEE operations in the same order (Rust never fuses a multiply and an add by itself),
-    /// so both paths give bitwise the same θ̈ (tested).
+    /// On an x86-64 CPU with AVX2 and FMA (checked at run time) the trigonometry and the
+    /// solve run as one function compiled for them: wider vectors, three-operand
+    /// instructions, the multiply-adds of the trigonometry and the assembly fused
+    /// ([`crate::math::madd`]), and no copies of the trigonometry or of θ̈ between layers.
+    /// Fusing rounds once where the portable path rounds twice, so the two paths agree to
+    /// rounding, not bitwise (tested: 1e-12 of the largest component).
     pub fn accelerations_and_trig(
         &self,
         phase: Phase,
@@ -359,8 +390,8 @@ impl OnyshkoWinter {
     ) -> Result<Q> {
         let mut qdd = Q::zeros();
         #[cfg(target_arch = "x86_64")]
-        if crate::math::has_avx2() {
-            // SAFETY: the CPU supports AVX2 (run-time check above).
+        if crate::math::has_avx2_fma() {
+            // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
             let solved = unsafe {
                 self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig, &mut qdd)
             };
@@ -384,8 +415,8 @@ impl OnyshkoWinter {
         trig: &mut Trig,
         qdd: &mut Q,
     ) -> bool {
-        *trig = Trig::new_portable(q);
-        self.accelerations_portable(phase, trig, qd, moments, s, qdd)
+        *trig = Trig::new_portable::<false>(q);
+        self.accelerations_portable::<false>(phase, trig, qd, moments, s, qdd)
     }
 
     /// [`Self::accelerations_avx2`] for any CPU, out of line (as above).
@@ -399,7 +430,7 @@ impl OnyshkoWinter {
         s: f64,
         qdd: &mut Q,
     ) -> bool {
-        self.accelerations_portable(phase, trig, qd, moments, s, qdd)
+        self.accelerations_portable::<false>(phase, trig, qd, moments, s, qdd)
     }
 
     /// [`Self::accelerations`] with the trigonometry of θ already done (the simulator
@@ -415,8 +446,8 @@ impl OnyshkoWinter {
     ) -> Result<Q> {
         let mut qdd = Q::zeros();
         #[cfg(target_arch = "x86_64")]
-        if crate::math::has_avx2() {
-            // SAFETY: the CPU supports AVX2 (run-time check above).
+        if crate::math::has_avx2_fma() {
+            // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
             let solved = unsafe { self.accelerations_avx2(phase, trig, qd, moments, s, &mut qdd) };
             return Self::solved(phase, solved, qdd);
         }
@@ -437,12 +468,12 @@ impl OnyshkoWinter {
         }
     }
 
-    /// [`Self::accelerations_portable`] compiled for AVX2.
+    /// [`Self::accelerations_portable`] compiled for AVX2 and FMA, fused.
     ///
     /// # Safety
-    /// The CPU must support AVX2.
+    /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     #[doc(hidden)]
     pub unsafe fn accelerations_avx2(
         &self,
@@ -453,16 +484,16 @@ impl OnyshkoWinter {
         s: f64,
         qdd: &mut Q,
     ) -> bool {
-        self.accelerations_portable(phase, trig, qd, moments, s, qdd)
+        self.accelerations_portable::<true>(phase, trig, qd, moments, s, qdd)
     }
 
-    /// [`Trig::new_portable`] then [`Self::accelerations_portable`], compiled for AVX2 as
-    /// one function.
+    /// [`Trig::new_portable`] then [`Self::accelerations_portable`], compiled for AVX2 and
+    /// FMA as one function, fused.
     ///
     /// # Safety
-    /// The CPU must support AVX2.
+    /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     #[doc(hidden)]
     #[allow(clippy::too_many_arguments)] // the inputs of an evaluation plus its two outputs
     pub unsafe fn accelerations_and_trig_avx2(
@@ -475,15 +506,16 @@ impl OnyshkoWinter {
         trig: &mut Trig,
         qdd: &mut Q,
     ) -> bool {
-        *trig = Trig::new_portable(q);
-        self.accelerations_portable(phase, trig, qd, moments, s, qdd)
+        *trig = Trig::new_portable::<true>(q);
+        self.accelerations_portable::<true>(phase, trig, qd, moments, s, qdd)
     }
 
     /// The body of every variant, inlined into each: θ̈ into `qdd`; `false` if the mass
-    /// matrix is not positive definite (`qdd` then holds partial values).
+    /// matrix is not positive definite (`qdd` then holds partial values). `FUSED` as in
+    /// [`crate::math::madd`].
     #[inline(always)]
     #[doc(hidden)]
-    pub fn accelerations_portable(
+    pub fn accelerations_portable<const FUSED: bool>(
         &self,
         phase: Phase,
         trig: &Trig,
@@ -495,7 +527,7 @@ impl OnyshkoWinter {
         let qd: [f64; N_SEG] = (*qd).into();
         let mut a = [[0.0; LANES]; N_SEG];
         let mut b: [f64; N_SEG] = self.moment_forces(phase, moments).into();
-        self.fast[phase.index()].assemble(trig, &qd, self.params.gravity, &mut a, &mut b);
+        self.fast[phase.index()].assemble::<FUSED>(trig, &qd, self.params.gravity, &mut a, &mut b);
         if let Some(gap) = &self.layouts[phase.index()].hip_gap {
             add_hip_spring(
                 gap,
@@ -521,7 +553,7 @@ impl OnyshkoWinter {
             Phase::HeelPivot | Phase::ToePivot if arrow => solve_arrow::<3>(&a, &mut b),
             Phase::HeelPivot | Phase::ToePivot => cholesky_solve_block::<7>(&a, &mut b, 0),
         };
-        qdd.copy_from_slice(&b);
+        *qdd = Q::from(b);
         solved
     }
 

@@ -407,44 +407,57 @@ fn fast_path_matches_nalgebra_reference() {
         .is_err());
 }
 
-/// The AVX2 build of the hot path computes bitwise what the portable one does (same IEEE
-/// operations in the same order; only the instruction encoding and vector width differ), for
-/// θ̈ and for the trigonometry, at 4 000 random states in every phase. Skipped (passes
-/// trivially, with a note) on a CPU without AVX2.
+/// The AVX2 + FMA build of the hot path agrees with the portable one to rounding, at 4 000
+/// random states in every phase: fusing a multiply-add rounds once instead of twice, so
+/// each sine and cosine may move by an ulp (≤ 2.3e-16, as both are within 1.2e-16 of libm),
+/// and θ̈ by the conditioning of `[a_ij]` times that (≤ 1e-12 of its largest component, the
+/// bound of the tree-against-dense test). The fused trigonometry-and-θ̈ call gives bitwise
+/// what the separate fused calls give. Skipped (passes trivially, with a note) on a CPU
+/// without AVX2 and FMA.
 #[test]
-fn avx2_and_portable_paths_agree_bitwise() {
+fn avx2_fma_and_portable_paths_agree_to_rounding() {
     #[cfg(target_arch = "x86_64")]
     {
-        if !crate::math::has_avx2() {
-            eprintln!("no AVX2 on this CPU: only the portable path exists here");
+        if !crate::math::has_avx2_fma() {
+            eprintln!("no AVX2 and FMA on this CPU: only the portable path exists here");
             return;
         }
         let m = model();
         let mut rng = SplitMix(23);
+        let (mut worst_trig, mut worst_qdd): (f64, f64) = (0.0, 0.0);
         for phase in Phase::ALL {
             for _ in 0..1000 {
                 let (q, qd) = rng.state(1.0, 5.0);
                 let mo = rng.moments(100.0);
-                let portable = Trig::new_portable(&q);
-                // SAFETY: AVX2 checked above.
+                let portable = Trig::new_portable::<false>(&q);
+                // SAFETY: AVX2 and FMA checked above.
                 let wide = unsafe { Trig::new_avx2(&q) };
-                assert_eq!(portable.sin.map(f64::to_bits), wide.sin.map(f64::to_bits));
-                assert_eq!(portable.cos.map(f64::to_bits), wide.cos.map(f64::to_bits));
+                for j in 0..N_SEG {
+                    worst_trig = worst_trig
+                        .max((portable.sin[j] - wide.sin[j]).abs())
+                        .max((portable.cos[j] - wide.cos[j]).abs());
+                }
                 let (mut a, mut b, mut c) = (Q::zeros(), Q::zeros(), Q::zeros());
-                assert!(m.accelerations_portable(phase, &portable, &qd, &mo, 0.31, &mut a));
-                // SAFETY: AVX2 checked above.
-                assert!(unsafe { m.accelerations_avx2(phase, &portable, &qd, &mo, 0.31, &mut b) });
+                assert!(m.accelerations_portable::<false>(phase, &portable, &qd, &mo, 0.31, &mut a));
+                // SAFETY: AVX2 and FMA checked above.
+                assert!(unsafe { m.accelerations_avx2(phase, &wide, &qd, &mo, 0.31, &mut b) });
                 let mut fused = Trig::PADDING;
-                // SAFETY: AVX2 checked above.
+                // SAFETY: AVX2 and FMA checked above.
                 assert!(unsafe {
                     m.accelerations_and_trig_avx2(phase, &q, &qd, &mo, 0.31, &mut fused, &mut c)
                 });
-                assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "phase {phase}");
-                assert_eq!(a.map(f64::to_bits), c.map(f64::to_bits), "phase {phase}");
-                assert_eq!(portable.sin.map(f64::to_bits), fused.sin.map(f64::to_bits));
-                assert_eq!(portable.cos.map(f64::to_bits), fused.cos.map(f64::to_bits));
+                let mut d = Q::zeros();
+                // SAFETY: AVX2 and FMA checked above.
+                assert!(unsafe { m.accelerations_q_avx2(phase, &q, &qd, &mo, 0.31, &mut d) });
+                assert_eq!(b.map(f64::to_bits), d.map(f64::to_bits), "phase {phase}");
+                worst_qdd = worst_qdd.max((a - b).amax() / a.amax());
+                assert_eq!(b.map(f64::to_bits), c.map(f64::to_bits), "phase {phase}");
+                assert_eq!(wide.sin.map(f64::to_bits), fused.sin.map(f64::to_bits));
+                assert_eq!(wide.cos.map(f64::to_bits), fused.cos.map(f64::to_bits));
             }
         }
+        assert!(worst_trig <= 2.3e-16, "trigonometry {worst_trig:e}");
+        assert!(worst_qdd <= 1e-12, "θ̈ {worst_qdd:e}");
     }
 }
 

@@ -114,7 +114,8 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
             EventKind::LeftToeOff => sys.floor_reactions(t, y)?.left.map_or(0.0, |f| f.y),
             EventKind::RightFootFlat => q[0] - model.params().beta,
             EventKind::RightHeelOff => {
-                let (_, qd, qdd) = sys.kinematics(t, y)?;
+                let qdd = sys.accelerations(t, y)?;
+                let qd = sys.velocities(y);
                 let moments = sys.moments(t, y);
                 sys.with_trig(y, |trig| {
                     model.right_foot_moment_about_toe_trig(trig, &qd, &qdd, &moments)

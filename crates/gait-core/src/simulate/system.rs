@@ -69,12 +69,16 @@ pub trait MomentFeedback {
 /// Looked up by comparing in place (`RefCell`, not `Cell`, which would copy the whole entry
 /// out at every look-up, 100–200 bytes each, several times per step). No borrow is held
 /// across a call that could take the same cell again.
+///
+/// The entries are plain structs with a validity flag, updated field by field in place:
+/// replacing an `Option` of the whole entry moves it through the stack (a `memcpy` call of
+/// 100–250 bytes per evaluation).
 #[derive(Default)]
 struct Cache {
-    /// `(t, y) → (θ̈, joint moments)`.
-    accelerations: RefCell<Option<(f64, State, Q, Moments)>>,
-    trig: RefCell<Option<(Q, Trig)>>,
-    reactions: RefCell<Option<(f64, State, FloorReactions)>>,
+    accelerations: RefCell<AccelerationsEntry>,
+    trig: RefCell<TrigEntry>,
+    /// `(t, y) →` floor reactions.
+    reactions: RefCell<(bool, f64, State, FloorReactions)>,
     /// `t → ` the schedule's moments: RK4's two middle stages share a time, and the
     /// schedule does not depend on the state.
     scheduled: RefCell<Option<(f64, Moments)>>,
@@ -84,6 +88,47 @@ struct Cache {
     evaluations: Cell<u64>,
     /// Set by the observer (event chattering): the next evaluation stops the integration.
     stop: Cell<bool>,
+}
+
+/// `(t, y) → (θ̈, joint moments)`.
+#[derive(Default)]
+struct AccelerationsEntry {
+    valid: bool,
+    t: f64,
+    y: State,
+    qdd: Q,
+    moments: Moments,
+}
+
+impl AccelerationsEntry {
+    #[inline]
+    fn is_at(&self, t: f64, y: &State) -> bool {
+        self.valid && self.t == t && self.y == *y
+    }
+}
+
+/// `θ → (cos θ, sin θ)`.
+struct TrigEntry {
+    valid: bool,
+    q: Q,
+    trig: Trig,
+}
+
+impl Default for TrigEntry {
+    fn default() -> Self {
+        Self {
+            valid: false,
+            q: Q::zeros(),
+            trig: Trig::PADDING,
+        }
+    }
+}
+
+impl TrigEntry {
+    #[inline]
+    fn is_at(&self, y: &State) -> bool {
+        self.valid && self.q == y.fixed_rows::<7>(0)
+    }
 }
 
 impl<'a> PhaseSystem<'a> {
@@ -147,37 +192,40 @@ impl<'a> PhaseSystem<'a> {
     /// `f` of the cosines and sines of θ at `y`, borrowed from the cache (no copy).
     #[inline]
     pub fn with_trig<R>(&self, y: &State, f: impl FnOnce(&Trig) -> R) -> R {
-        let q = y.fixed_rows::<7>(0);
         {
             let cache = self.cache.trig.borrow();
-            if let Some((q_last, trig)) = &*cache {
-                if *q_last == q {
-                    return f(trig);
-                }
+            if cache.is_at(y) {
+                return f(&cache.trig);
             }
         }
-        let q: Q = q.into_owned();
-        let trig = Trig::new(&q);
-        let r = f(&trig);
-        *self.cache.trig.borrow_mut() = Some((q, trig));
-        r
+        let mut cache = self.cache.trig.borrow_mut();
+        cache.q = y.fixed_rows::<7>(0).into_owned();
+        cache.trig = Trig::new(&cache.q);
+        cache.valid = true;
+        // The closures never reach back into the cache.
+        f(&cache.trig)
     }
 
     /// Floor reactions at `(t, y)` (N), from the cached accelerations and trigonometry;
     /// cached too (an event function and the peak-GRF observer ask at the same step end).
     #[inline]
     pub fn floor_reactions(&self, t: f64, y: &State) -> Result<FloorReactions> {
-        if let Some((t_last, y_last, r)) = &*self.cache.reactions.borrow() {
-            if *t_last == t && y_last == y {
+        {
+            let (valid, t_last, y_last, r) = &*self.cache.reactions.borrow();
+            if *valid && *t_last == t && y_last == y {
                 return Ok(*r);
             }
         }
-        let (_, qd, qdd) = self.kinematics(t, y)?;
+        let qd = self.velocities(y);
+        let mut qdd = Q::zeros();
+        self.accelerations_into(t, y, &mut qdd)?;
         let r = self.with_trig(y, |trig| {
             self.model
                 .floor_reactions_trig(self.phase, trig, &qd, &qdd, self.s)
         });
-        *self.cache.reactions.borrow_mut() = Some((t, *y, r));
+        let mut cache = self.cache.reactions.borrow_mut();
+        (cache.0, cache.1, cache.3) = (true, t, r);
+        cache.2 = *y;
         Ok(r)
     }
 
@@ -199,9 +247,10 @@ impl<'a> PhaseSystem<'a> {
     /// From the cache when θ̈ was just computed there (the RHO criterion needs both).
     #[inline]
     pub fn moments(&self, t: f64, y: &State) -> Moments {
-        if let Some((t_last, y_last, _, moments)) = &*self.cache.accelerations.borrow() {
-            if *t_last == t && y_last == y {
-                return *moments;
+        {
+            let cache = self.cache.accelerations.borrow();
+            if cache.is_at(t, y) {
+                return cache.moments;
             }
         }
         self.moments_uncached(t, y)
@@ -235,40 +284,76 @@ impl<'a> PhaseSystem<'a> {
     /// θ, θ̇ (θ̇1 = 0 in Phase 3) and θ̈ at `(t, y)`.
     #[inline]
     pub fn kinematics(&self, t: f64, y: &State) -> Result<(Q, Q, Q)> {
-        let (q, mut qd) = split(y);
+        let mut qdd = Q::zeros();
+        self.accelerations_into(t, y, &mut qdd)?;
+        Ok((y.fixed_rows::<7>(0).into_owned(), self.velocities(y), qdd))
+    }
+
+    /// θ̇ of `y`, with θ̇1 = 0 in Phase 3.
+    #[inline]
+    pub fn velocities(&self, y: &State) -> Q {
+        let mut qd: Q = y.fixed_rows::<7>(7).into_owned();
         if self.phase == Phase::FootFlat {
             qd[0] = 0.0;
         }
-        if let Some((t_last, y_last, qdd, _)) = &*self.cache.accelerations.borrow() {
-            if *t_last == t && y_last == y {
-                return Ok((q, qd, *qdd));
+        qd
+    }
+
+    /// θ̈ at `(t, y)` (rad/s²), cached as [`Self::kinematics`] caches it.
+    #[inline]
+    pub fn accelerations(&self, t: f64, y: &State) -> Result<Q> {
+        let mut qdd = Q::zeros();
+        self.accelerations_into(t, y, &mut qdd)?;
+        Ok(qdd)
+    }
+
+    /// θ̈ at `(t, y)` into `qdd`: from the cache if it was computed there; otherwise solved
+    /// (with the cached trigonometry if an event function just did it here, else both in
+    /// one call) and cached.
+    #[inline]
+    fn accelerations_into(&self, t: f64, y: &State, qdd: &mut Q) -> Result<()> {
+        {
+            let cache = self.cache.accelerations.borrow();
+            if cache.is_at(t, y) {
+                *qdd = cache.qdd;
+                return Ok(());
             }
         }
+        let qd = self.velocities(y);
         let moments = self.moments_uncached(t, y);
-        let qdd = {
-            // The trigonometry from the cache if an event function just did it here;
-            // otherwise computed with θ̈ in one call, straight into the cache. The borrow
-            // ends with this block; the model does not look at the cache.
+        let solved = {
+            // The borrow ends with this block; the model does not look at the cache.
             let mut cache = self.cache.trig.borrow_mut();
-            match &mut *cache {
-                Some((q_last, trig)) if *q_last == q => self
-                    .model
-                    .accelerations_trig(self.phase, trig, &qd, &moments, self.s),
-                _ => {
-                    let (_, trig) = cache.insert((q, Trig::PADDING));
-                    self.model
-                        .accelerations_and_trig(self.phase, &q, &qd, &moments, self.s, trig)
-                }
+            if cache.is_at(y) {
+                self.model
+                    .accelerations_trig(self.phase, &cache.trig, &qd, &moments, self.s)
+            } else {
+                let cache = &mut *cache;
+                cache.q = y.fixed_rows::<7>(0).into_owned();
+                cache.valid = true;
+                self.model.accelerations_and_trig(
+                    self.phase,
+                    &cache.q,
+                    &qd,
+                    &moments,
+                    self.s,
+                    &mut cache.trig,
+                )
             }
-        }
-        .map_err(|e| match e {
+        };
+        *qdd = solved.map_err(|e| match e {
             crate::GaitError::SingularMassMatrix { phase, .. } => {
                 crate::GaitError::SingularMassMatrix { t, phase }
             }
             other => other,
         })?;
-        *self.cache.accelerations.borrow_mut() = Some((t, *y, qdd, moments));
-        Ok((q, qd, qdd))
+        let mut cache = self.cache.accelerations.borrow_mut();
+        cache.valid = true;
+        cache.t = t;
+        cache.y = *y;
+        cache.qdd = *qdd;
+        cache.moments = moments;
+        Ok(())
     }
 }
 
@@ -282,8 +367,12 @@ impl OdeSystem<NY> for PhaseSystem<'_> {
     #[inline]
     fn rhs(&mut self, t: f64, y: &State, dydt: &mut State) -> Result<()> {
         self.check_limits(t)?;
-        let (_, qd, qdd) = self.kinematics(t, y)?;
-        dydt.fixed_rows_mut::<7>(0).copy_from(&qd);
+        let mut qdd = Q::zeros();
+        self.accelerations_into(t, y, &mut qdd)?;
+        dydt.fixed_rows_mut::<7>(0).copy_from(&y.fixed_rows::<7>(7));
+        if self.phase == Phase::FootFlat {
+            dydt[0] = 0.0;
+        }
         dydt.fixed_rows_mut::<7>(7).copy_from(&qdd);
         Ok(())
     }
