@@ -80,8 +80,6 @@ pub fn sin_cos_array_with<const FUSED: bool, const N: usize>(
 ) -> ([Real; N], [Real; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
-    // `|x| < 1e5` is false for NaN too; `&` (not `&&`, not `any`) keeps the check
-    // branch-free, one vector compare instead of a compare-and-branch per element.
     if x.iter().any(|v| v.is_nan() || v.abs() >= 1e5) {
         for i in 0..N {
             (sin[i], cos[i]) = sin_cos(x[i]);
