@@ -12,6 +12,16 @@ pub type Vec2 = nalgebra::Vector2<Real>;
 /// Standard gravity used by Table A1 of Onyshko & Winter (m/s²).
 pub const G_TABLE_A1: Real = 9.807;
 
+/// Whether two vectors hold the same values (`==` on every component, so never for NaN),
+/// compared without early exit: one vector compare per register instead of a branch per
+/// component (the evaluation caches compare a state at every look-up).
+#[inline]
+pub fn same_values<const N: usize>(a: &Vector<N>, b: &Vector<N>) -> bool {
+    a.iter()
+        .zip(b.iter())
+        .fold(true, |same, (x, y)| same & (x == y))
+}
+
 /// Unit vector at angle `t` from the forward horizontal: e(t) = (cos t, sin t).
 #[inline]
 pub fn unit(t: Real) -> Vec2 {

@@ -136,14 +136,18 @@ impl<G, const N: usize> Event<G, N> {
     where
         G: EventFunction<S, N>,
     {
-        if let Some(s) = self.last {
-            if s.t == t && s.y == *y {
+        if let Some(s) = &self.last {
+            if s.t == t && crate::math::same_values(&s.y, y) {
                 return Ok(s.g);
             }
         }
         let g = self.g.value(t, y, sys)?;
         check_finite(g, t)?;
-        self.last = Some(Sample { t, y: *y, g });
+        // In place: rebuilding the `Option` would copy the sample through the stack.
+        match &mut self.last {
+            Some(s) => (s.t, s.y, s.g) = (t, *y, g),
+            None => self.last = Some(Sample { t, y: *y, g }),
+        }
         Ok(g)
     }
 }

@@ -103,7 +103,7 @@ struct AccelerationsEntry {
 impl AccelerationsEntry {
     #[inline]
     fn is_at(&self, t: f64, y: &State) -> bool {
-        self.valid && self.t == t && self.y == *y
+        self.valid && self.t == t && crate::math::same_values(&self.y, y)
     }
 }
 
@@ -127,7 +127,12 @@ impl Default for TrigEntry {
 impl TrigEntry {
     #[inline]
     fn is_at(&self, y: &State) -> bool {
-        self.valid && self.q == y.fixed_rows::<7>(0)
+        self.valid
+            && self
+                .q
+                .iter()
+                .zip(y.iter())
+                .fold(true, |same, (a, b)| same & (a == b))
     }
 }
 
@@ -212,7 +217,7 @@ impl<'a> PhaseSystem<'a> {
     pub fn floor_reactions(&self, t: f64, y: &State) -> Result<FloorReactions> {
         {
             let (valid, t_last, y_last, r) = &*self.cache.reactions.borrow();
-            if *valid && *t_last == t && y_last == y {
+            if *valid && *t_last == t && crate::math::same_values(y_last, y) {
                 return Ok(*r);
             }
         }
