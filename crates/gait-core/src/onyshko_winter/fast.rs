@@ -29,7 +29,7 @@
 //! [`cholesky_solve_block`] is used.
 
 use super::chain::{perp, ChainCoefficients, PointMap, Trig, N_SEG};
-use crate::math::{madd, Matrix, Vec2, Vector};
+use crate::math::{Matrix, Vec2, Vector};
 
 /// Lanes of a padded row: seven entries and a zero, a whole number of vector registers (the
 /// same lanes as [`Trig`]'s).
@@ -80,7 +80,7 @@ impl FastCoefficients {
     /// `([a_ij], b)` without the joint-moment and spring terms (added by the caller).
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // constant-bound loops over several arrays at once
-    pub fn assemble<const FUSED: bool>(
+    pub fn assemble(
         &self,
         trig: &Trig,
         qd: &[f64; N_SEG],
@@ -91,7 +91,7 @@ impl FastCoefficients {
         let qd2: [f64; N_SEG] = std::array::from_fn(|j| qd[j] * qd[j]);
         let (cos, sin) = (&trig.cos, &trig.sin);
         for i in 0..N_SEG {
-            b[i] -= gravity * madd::<FUSED>(self.lever_x[i], cos[i], -(self.lever_y[i] * sin[i]));
+            b[i] -= gravity * (self.lever_x[i] * cos[i] - self.lever_y[i] * sin[i]);
         }
         if self.cosine_only {
             // a_ij = c_ij cos(θ_i − θ_j), and the velocity terms by two products with the
@@ -106,13 +106,13 @@ impl FastCoefficients {
                 let (cos_qd2, sin_qd2) = (cos[j] * qd2[j], sin[j] * qd2[j]);
                 let column = &self.c[j];
                 for i in 0..LANES {
-                    a[j][i] = column[i] * madd::<FUSED>(cos[j], cos[i], sin[j] * sin[i]);
-                    c_cos[i] = madd::<FUSED>(column[i], cos_qd2, c_cos[i]);
-                    c_sin[i] = madd::<FUSED>(column[i], sin_qd2, c_sin[i]);
+                    a[j][i] = column[i] * (cos[j] * cos[i] + sin[j] * sin[i]);
+                    c_cos[i] += column[i] * cos_qd2;
+                    c_sin[i] += column[i] * sin_qd2;
                 }
             }
             for i in 0..N_SEG {
-                b[i] -= madd::<FUSED>(sin[i], c_cos[i], -(cos[i] * c_sin[i]));
+                b[i] -= sin[i] * c_cos[i] - cos[i] * c_sin[i];
             }
             return;
         }
@@ -383,13 +383,7 @@ mod tests {
         let (q, qd) = rng.state(1.0, 5.0);
         let mut a = [[0.0; LANES]; N_SEG];
         let mut b: [f64; N_SEG] = std::array::from_fn(|_| rng.uniform(-100.0, 100.0));
-        fast.assemble::<false>(
-            &Trig::new_portable::<false>(&q),
-            &qd.into(),
-            9.81,
-            &mut a,
-            &mut b,
-        );
+        fast.assemble(&Trig::new(&q), &qd.into(), 9.81, &mut a, &mut b);
         (fast, a, b)
     }
 

@@ -336,17 +336,15 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Result<Q> {
-        let mut qdd = Q::zeros();
         #[cfg(target_arch = "x86_64")]
         if crate::math::has_avx2_fma() {
             // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
-            let solved = unsafe { self.accelerations_q_avx2(phase, q, qd, moments, s, &mut qdd) };
-            return Self::solved(phase, solved, qdd);
+            let solved = unsafe { self.accelerations_q_avx2(phase, q, qd, moments, s) };
+            return Self::solved(phase, solved);
         }
         let mut trig = Trig::PADDING;
-        let solved =
-            self.accelerations_and_trig_generic(phase, q, qd, moments, s, &mut trig, &mut qdd);
-        Self::solved(phase, solved, qdd)
+        let solved = self.accelerations_and_trig_generic(phase, q, qd, moments, s, &mut trig);
+        Self::solved(phase, solved)
     }
 
     /// [`Self::accelerations`] compiled for AVX2 and FMA, fused: one call, the trigonometry
@@ -364,10 +362,9 @@ impl OnyshkoWinter {
         qd: &Q,
         moments: &Moments,
         s: f64,
-        qdd: &mut Q,
-    ) -> bool {
+    ) -> Option<Q> {
         let trig = Trig::new_portable::<true>(q);
-        self.accelerations_portable::<true>(phase, &trig, qd, moments, s, qdd)
+        self.accelerations_portable(phase, &trig, qd, moments, s)
     }
 
     /// [`Self::accelerations`], also writing the trigonometry of θ into `trig` (the
@@ -375,10 +372,12 @@ impl OnyshkoWinter {
     ///
     /// On an x86-64 CPU with AVX2 and FMA (checked at run time) the trigonometry and the
     /// solve run as one function compiled for them: wider vectors, three-operand
-    /// instructions, the multiply-adds of the trigonometry and the assembly fused
-    /// ([`crate::math::madd`]), and no copies of the trigonometry or of θ̈ between layers.
-    /// Fusing rounds once where the portable path rounds twice, so the two paths agree to
-    /// rounding, not bitwise (tested: 1e-12 of the largest component).
+    /// instructions, the trigonometry's multiply-adds fused ([`crate::math::madd`]; −4 % on
+    /// a simulated step), and no copies of the trigonometry or of θ̈ between layers. Fusing
+    /// rounds once where the portable path rounds twice, so the two paths agree to
+    /// rounding, not bitwise (tested: 1e-12 of the largest component). The assembly is not
+    /// fused: its multiply-adds sit on the accumulation chains, and fusing them measured
+    /// ≈ 4 ns slower per evaluation.
     pub fn accelerations_and_trig(
         &self,
         phase: Phase,
@@ -388,17 +387,15 @@ impl OnyshkoWinter {
         s: f64,
         trig: &mut Trig,
     ) -> Result<Q> {
-        let mut qdd = Q::zeros();
         #[cfg(target_arch = "x86_64")]
         if crate::math::has_avx2_fma() {
             // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
-            let solved = unsafe {
-                self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig, &mut qdd)
-            };
-            return Self::solved(phase, solved, qdd);
+            let solved =
+                unsafe { self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig) };
+            return Self::solved(phase, solved);
         }
-        let solved = self.accelerations_and_trig_generic(phase, q, qd, moments, s, trig, &mut qdd);
-        Self::solved(phase, solved, qdd)
+        let solved = self.accelerations_and_trig_generic(phase, q, qd, moments, s, trig);
+        Self::solved(phase, solved)
     }
 
     /// [`Self::accelerations_and_trig_avx2`] for any CPU, out of line so that the dispatch
@@ -413,10 +410,9 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
         trig: &mut Trig,
-        qdd: &mut Q,
-    ) -> bool {
+    ) -> Option<Q> {
         *trig = Trig::new_portable::<false>(q);
-        self.accelerations_portable::<false>(phase, trig, qd, moments, s, qdd)
+        self.accelerations_portable(phase, trig, qd, moments, s)
     }
 
     /// [`Self::accelerations_avx2`] for any CPU, out of line (as above).
@@ -428,9 +424,8 @@ impl OnyshkoWinter {
         qd: &Q,
         moments: &Moments,
         s: f64,
-        qdd: &mut Q,
-    ) -> bool {
-        self.accelerations_portable::<false>(phase, trig, qd, moments, s, qdd)
+    ) -> Option<Q> {
+        self.accelerations_portable(phase, trig, qd, moments, s)
     }
 
     /// [`Self::accelerations`] with the trigonometry of θ already done (the simulator
@@ -444,33 +439,28 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Result<Q> {
-        let mut qdd = Q::zeros();
         #[cfg(target_arch = "x86_64")]
         if crate::math::has_avx2_fma() {
             // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
-            let solved = unsafe { self.accelerations_avx2(phase, trig, qd, moments, s, &mut qdd) };
-            return Self::solved(phase, solved, qdd);
+            let solved = unsafe { self.accelerations_avx2(phase, trig, qd, moments, s) };
+            return Self::solved(phase, solved);
         }
-        let solved = self.accelerations_generic(phase, trig, qd, moments, s, &mut qdd);
-        Self::solved(phase, solved, qdd)
+        let solved = self.accelerations_generic(phase, trig, qd, moments, s);
+        Self::solved(phase, solved)
     }
 
     /// θ̈, or the error for a mass matrix that is not positive definite.
     #[inline(always)]
-    fn solved(phase: Phase, solved: bool, qdd: Q) -> Result<Q> {
-        if solved {
-            Ok(qdd)
-        } else {
-            Err(GaitError::SingularMassMatrix {
-                t: 0.0,
-                phase: phase.to_string(),
-            })
-        }
+    fn solved(phase: Phase, solved: Option<Q>) -> Result<Q> {
+        solved.ok_or_else(|| GaitError::SingularMassMatrix {
+            t: 0.0,
+            phase: phase.to_string(),
+        })
     }
 
     /// [`Self::accelerations_portable`] compiled for AVX2 and FMA, fused.
     ///
-    /// # Safety
+    /// [`Self::accelerations_portable`] compiled for AVX2 and FMA.
     /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
@@ -482,9 +472,8 @@ impl OnyshkoWinter {
         qd: &Q,
         moments: &Moments,
         s: f64,
-        qdd: &mut Q,
-    ) -> bool {
-        self.accelerations_portable::<true>(phase, trig, qd, moments, s, qdd)
+    ) -> Option<Q> {
+        self.accelerations_portable(phase, trig, qd, moments, s)
     }
 
     /// [`Trig::new_portable`] then [`Self::accelerations_portable`], compiled for AVX2 and
@@ -504,30 +493,27 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
         trig: &mut Trig,
-        qdd: &mut Q,
-    ) -> bool {
+    ) -> Option<Q> {
         *trig = Trig::new_portable::<true>(q);
-        self.accelerations_portable::<true>(phase, trig, qd, moments, s, qdd)
+        self.accelerations_portable(phase, trig, qd, moments, s)
     }
 
-    /// The body of every variant, inlined into each: θ̈ into `qdd`; `false` if the mass
-    /// matrix is not positive definite (`qdd` then holds partial values). `FUSED` as in
-    /// [`crate::math::madd`].
+    /// The body of every variant, inlined into each: θ̈, or `None` if the mass matrix is
+    /// not positive definite.
     #[inline(always)]
     #[doc(hidden)]
-    pub fn accelerations_portable<const FUSED: bool>(
+    pub fn accelerations_portable(
         &self,
         phase: Phase,
         trig: &Trig,
         qd: &Q,
         moments: &Moments,
         s: f64,
-        qdd: &mut Q,
-    ) -> bool {
+    ) -> Option<Q> {
         let qd: [f64; N_SEG] = (*qd).into();
         let mut a = [[0.0; LANES]; N_SEG];
         let mut b: [f64; N_SEG] = self.moment_forces(phase, moments).into();
-        self.fast[phase.index()].assemble::<FUSED>(trig, &qd, self.params.gravity, &mut a, &mut b);
+        self.fast[phase.index()].assemble(trig, &qd, self.params.gravity, &mut a, &mut b);
         if let Some(gap) = &self.layouts[phase.index()].hip_gap {
             add_hip_spring(
                 gap,
@@ -553,8 +539,7 @@ impl OnyshkoWinter {
             Phase::HeelPivot | Phase::ToePivot if arrow => solve_arrow::<3>(&a, &mut b),
             Phase::HeelPivot | Phase::ToePivot => cholesky_solve_block::<7>(&a, &mut b, 0),
         };
-        *qdd = Q::from(b);
-        solved
+        solved.then(|| Q::from(b))
     }
 
     /// θ̈ by the straightforward route: nalgebra's `[a_ij]`, `b` and `Cholesky`. The

@@ -408,8 +408,8 @@ fn fast_path_matches_nalgebra_reference() {
 }
 
 /// The AVX2 + FMA build of the hot path agrees with the portable one to rounding, at 4 000
-/// random states in every phase: fusing a multiply-add rounds once instead of twice, so
-/// each sine and cosine may move by an ulp (≤ 2.3e-16, as both are within 1.2e-16 of libm),
+/// random states in every phase: fusing the trigonometry's multiply-adds rounds once
+/// instead of twice, so each sine and cosine may move by an ulp (≤ 2.3e-16, as both are within 1.2e-16 of libm),
 /// and θ̈ by the conditioning of `[a_ij]` times that (≤ 1e-12 of its largest component, the
 /// bound of the tree-against-dense test). The fused trigonometry-and-θ̈ call gives bitwise
 /// what the separate fused calls give. Skipped (passes trivially, with a note) on a CPU
@@ -437,21 +437,19 @@ fn avx2_fma_and_portable_paths_agree_to_rounding() {
                         .max((portable.sin[j] - wide.sin[j]).abs())
                         .max((portable.cos[j] - wide.cos[j]).abs());
                 }
-                let (mut a, mut b, mut c) = (Q::zeros(), Q::zeros(), Q::zeros());
-                assert!(m.accelerations_portable::<false>(phase, &portable, &qd, &mo, 0.31, &mut a));
+                let a = m.accelerations_portable(phase, &portable, &qd, &mo, 0.31);
                 // SAFETY: AVX2 and FMA checked above.
-                assert!(unsafe { m.accelerations_avx2(phase, &wide, &qd, &mo, 0.31, &mut b) });
+                let b = unsafe { m.accelerations_avx2(phase, &wide, &qd, &mo, 0.31) };
                 let mut fused = Trig::PADDING;
                 // SAFETY: AVX2 and FMA checked above.
-                assert!(unsafe {
-                    m.accelerations_and_trig_avx2(phase, &q, &qd, &mo, 0.31, &mut fused, &mut c)
-                });
-                let mut d = Q::zeros();
+                let c =
+                    unsafe { m.accelerations_and_trig_avx2(phase, &q, &qd, &mo, 0.31, &mut fused) };
                 // SAFETY: AVX2 and FMA checked above.
-                assert!(unsafe { m.accelerations_q_avx2(phase, &q, &qd, &mo, 0.31, &mut d) });
+                let d = unsafe { m.accelerations_q_avx2(phase, &q, &qd, &mo, 0.31) };
+                let (a, b, c, d) = (a.unwrap(), b.unwrap(), c.unwrap(), d.unwrap());
                 assert_eq!(b.map(f64::to_bits), d.map(f64::to_bits), "phase {phase}");
-                worst_qdd = worst_qdd.max((a - b).amax() / a.amax());
                 assert_eq!(b.map(f64::to_bits), c.map(f64::to_bits), "phase {phase}");
+                worst_qdd = worst_qdd.max((a - b).amax() / a.amax());
                 assert_eq!(wide.sin.map(f64::to_bits), fused.sin.map(f64::to_bits));
                 assert_eq!(wide.cos.map(f64::to_bits), fused.cos.map(f64::to_bits));
             }
