@@ -13,7 +13,8 @@
 //!
 //! Options given as keywords (`integrator, rtol, atol, h, h_max, t_max, record_dt, impact,
 //! strict_contacts, stop_at_breakpoints, max_events, wall_clock_budget`) replace the scenario's; the others keep the scenario's values (so
-//! `record_dt=None`, "record every step", differs from leaving `record_dt` out).
+//! `record_dt=None`, "record every step", differs from leaving `record_dt` out;
+//! `record_dt="none"` records nothing, as `options` reports it).
 
 use std::sync::OnceLock;
 use std::time::Instant;
@@ -130,6 +131,9 @@ pub(crate) fn apply_options(
             "record_dt" => {
                 options.recording = if value.is_none() {
                     Recording::Steps
+                } else if value.extract::<String>().is_ok_and(|v| v == "none") {
+                    // What `options` reports for a scenario that records nothing.
+                    Recording::None
                 } else {
                     Recording::Interval {
                         dt: real(py, "record_dt", &value)?,

@@ -181,3 +181,22 @@ def test_walk_runs_steps_in_a_row_until_one_does_not_complete():
     assert steps[1].phase[0] == 1
     with pytest.raises(gaitdyn.GaitValueError, match="steps"):
         sc.walk(0)
+
+
+def test_stop_at_breakpoints_is_an_option_that_defaults_on():
+    sc = gaitdyn.Scenario.normal_walking()
+    assert sc.options["stop_at_breakpoints"] is True
+    across = sc.with_options(stop_at_breakpoints=False)
+    assert across.options["stop_at_breakpoints"] is False
+    assert gaitdyn.Scenario.from_toml(across.to_toml()).options["stop_at_breakpoints"] is False
+    # "none", as `options` reports a scenario that records nothing, is accepted back.
+    assert sc.with_options(record_dt="none").options["record_dt"] == "none"
+    stopped, crossed = sc.simulate(record_dt="none"), across.simulate(record_dt="none")
+    assert stopped.status == crossed.status == "completed"
+    # At the default rtol 1e-8 both land LHS within the tolerance's reach of each other
+    # (measured 6e-6 s apart); stopping at the table's knots takes fewer evaluations.
+    t = [r.summary["step_time"] for r in (stopped, crossed)]
+    assert t[0] == pytest.approx(t[1], abs=5e-5) and t[0] != t[1]
+    assert stopped.summary["n_rhs"] < crossed.summary["n_rhs"]
+    with pytest.raises(gaitdyn.GaitValueError, match=r"^stop_at_breakpoints:"):
+        sc.with_options(stop_at_breakpoints="yes")
