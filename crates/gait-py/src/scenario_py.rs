@@ -131,8 +131,13 @@ pub(crate) fn apply_options(
             "record_dt" => {
                 options.recording = if value.is_none() {
                     Recording::Steps
-                } else if value.extract::<String>().is_ok_and(|v| v == "none") {
-                    // What `options` reports for a scenario that records nothing.
+                } else if value
+                    .cast::<PyString>()
+                    .is_ok_and(|v| v.to_cow().is_ok_and(|v| v == "none"))
+                {
+                    // What `options` reports for a scenario that records nothing. (A type
+                    // check, not `extract::<String>`: a failed extraction builds a Python
+                    // exception, microseconds on every call that passes a number.)
                     Recording::None
                 } else {
                     Recording::Interval {
