@@ -16,7 +16,7 @@
 //! `record_dt=None`, "record every step", differs from leaving `record_dt` out;
 //! `record_dt="none"` records nothing, as `options` reports it).
 
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
 use gait_core::onyshko_winter::{self as ow, Phase};
@@ -57,7 +57,7 @@ pub(crate) struct PyScenario {
     pub(crate) inner: Scenario,
     /// The model of `inner.params`, built on first use (a scenario is immutable; building
     /// it is most of the per-call cost of `simulate` beyond the simulation itself).
-    model: OnceLock<ow::OnyshkoWinter>,
+    model: OnceLock<Arc<ow::OnyshkoWinter>>,
 }
 
 /// `(name, h, rtol, atol, h_max)` of an integrator choice, with the defaults of the others.
@@ -283,13 +283,14 @@ impl PyScenario {
         }
     }
 
-    /// The model of the scenario's parameters, cached.
-    pub(crate) fn model_of(&self, py: Python<'_>) -> PyResult<ow::OnyshkoWinter> {
+    /// The model of the scenario's parameters, cached and shared (≈ 30 kB: a copy per
+    /// call would cost more than the rest of a short simulation's binding overhead).
+    pub(crate) fn model_of(&self, py: Python<'_>) -> PyResult<Arc<ow::OnyshkoWinter>> {
         if let Some(m) = self.model.get() {
-            return Ok(m.clone());
+            return Ok(Arc::clone(m));
         }
-        let m = self.inner.model().into_py_result(py)?;
-        Ok(self.model.get_or_init(|| m).clone())
+        let m = Arc::new(self.inner.model().into_py_result(py)?);
+        Ok(Arc::clone(self.model.get_or_init(|| m)))
     }
 
     /// Simulate with `model` (the scenario's own unless given) and option overrides.
@@ -301,7 +302,7 @@ impl PyScenario {
     ) -> PyResult<PySimResult> {
         let options = apply_options(py, &self.inner.options, kwargs)?;
         let model = match model {
-            Some(m) => m,
+            Some(m) => Arc::new(m),
             None => self.model_of(py)?,
         };
         run_with(
@@ -434,7 +435,7 @@ impl PyScenario {
     fn model(&self, py: Python<'_>) -> PyResult<PyOnyshkoWinter> {
         guard(|| {
             Ok(PyOnyshkoWinter {
-                inner: self.model_of(py)?,
+                inner: (*self.model_of(py)?).clone(),
             })
         })
     }
@@ -536,7 +537,7 @@ impl PyScenario {
                 .steps
                 .into_iter()
                 .map(|(start, result)| {
-                    PySimResult::new(result, model.clone(), schedule.clone(), start.s)
+                    PySimResult::new(result, Arc::clone(&model), schedule.clone(), start.s)
                 })
                 .collect())
         })

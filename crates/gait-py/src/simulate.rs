@@ -12,6 +12,8 @@
 //!
 //! The simulation (and the derived quantities) run with the GIL released.
 
+use std::sync::Arc;
+
 use gait_core::onyshko_winter::{self as ow, Phase, Point, MOMENT_NAMES, N_MOMENTS};
 use gait_core::schedule::MomentSchedule;
 use gait_core::simulate::trajectory::Derived;
@@ -132,14 +134,20 @@ pub(crate) fn run<'py>(
     let init = initial_state(py, phase, theta, omega, S)?;
     let recording = record_dt.map_or(Recording::Steps, |dt| Recording::Interval { dt });
     let options = options(py, integrator, t_max, recording, impact, limits)?;
-    run_with(py, model.clone(), schedule.inner.clone(), &init, &options)
+    run_with(
+        py,
+        Arc::new(model.clone()),
+        schedule.inner.clone(),
+        &init,
+        &options,
+    )
 }
 
 /// One step from owned, validated inputs (GIL released while it runs); shared by
 /// `OnyshkoWinter.simulate` and `Scenario.simulate` (`scenario_py.rs`).
 pub(crate) fn run_with(
     py: Python<'_>,
-    model: ow::OnyshkoWinter,
+    model: Arc<ow::OnyshkoWinter>,
     schedule: MomentSchedule,
     init: &InitialState,
     options: &SimOptions,
@@ -240,7 +248,8 @@ fn events_list<'py>(py: Python<'py>, summary: &Summary) -> PyResult<Bound<'py, P
 pub(crate) struct PySimResult {
     summary: Summary,
     trajectory: Trajectory,
-    model: ow::OnyshkoWinter,
+    /// Shared with the scenario it came from (read-only).
+    model: Arc<ow::OnyshkoWinter>,
     schedule: MomentSchedule,
     s: f64,
     states: PyOnceLock<StateArrays>,
@@ -269,7 +278,7 @@ struct DerivedArrays {
 impl PySimResult {
     pub(crate) fn new(
         result: SimResult,
-        model: ow::OnyshkoWinter,
+        model: Arc<ow::OnyshkoWinter>,
         schedule: MomentSchedule,
         s: f64,
     ) -> Self {
