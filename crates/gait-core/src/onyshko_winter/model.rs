@@ -458,9 +458,10 @@ impl OnyshkoWinter {
         })
     }
 
-    /// [`Self::accelerations_portable`] compiled for AVX2 and FMA, fused.
+    /// [`Self::accelerations_portable`] compiled for AVX2 and FMA (the trigonometry comes
+    /// in done).
     ///
-    /// [`Self::accelerations_portable`] compiled for AVX2 and FMA.
+    /// # Safety
     /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]

@@ -195,6 +195,10 @@ impl<'a> PhaseSystem<'a> {
     }
 
     /// `f` of the cosines and sines of θ at `y`, borrowed from the cache (no copy).
+    ///
+    /// `f` runs while the cache is borrowed, so it must not call back into this system
+    /// (that would panic on the borrow): get θ̈, moments or reactions first, then pass
+    /// them in, as the event functions do.
     #[inline]
     pub fn with_trig<R>(&self, y: &State, f: impl FnOnce(&Trig) -> R) -> R {
         {
@@ -207,7 +211,6 @@ impl<'a> PhaseSystem<'a> {
         cache.q = y.fixed_rows::<7>(0).into_owned();
         cache.trig = Trig::new(&cache.q);
         cache.valid = true;
-        // The closures never reach back into the cache.
         f(&cache.trig)
     }
 
