@@ -230,16 +230,51 @@ impl HeightMap {
         }
     }
 
+    /// Vertical velocity (m/s): `Σ_j θ̇_j (w_jx cos θ_j − w_jy sin θ_j)`.
+    #[inline]
+    pub fn rate(&self, trig: &Trig, qd: &crate::math::Vector<N_SEG>) -> f64 {
+        let terms: [f64; TRIG_LANES] = std::array::from_fn(|j| {
+            let rate = if j < N_SEG { qd[j] } else { 0.0 };
+            rate * (self.on_sin[j] * trig.cos[j] - self.on_cos[j] * trig.sin[j])
+        });
+        fold_lanes(&terms)
+    }
+
+    /// Vertical acceleration (m/s²): `Σ_j θ̈_j (w_jx cos θ_j − w_jy sin θ_j) − θ̇_j² (w_jx
+    /// sin θ_j + w_jy cos θ_j)`.
+    #[inline]
+    pub fn second_rate(
+        &self,
+        trig: &Trig,
+        qd: &crate::math::Vector<N_SEG>,
+        qdd: &crate::math::Vector<N_SEG>,
+    ) -> f64 {
+        let terms: [f64; TRIG_LANES] = std::array::from_fn(|j| {
+            let (rate, accel) = if j < N_SEG {
+                (qd[j], qdd[j])
+            } else {
+                (0.0, 0.0)
+            };
+            let (c, s) = (trig.cos[j], trig.sin[j]);
+            accel * (self.on_sin[j] * c - self.on_cos[j] * s)
+                - rate * rate * (self.on_sin[j] * s + self.on_cos[j] * c)
+        });
+        fold_lanes(&terms)
+    }
+
     /// Height (m) with offset `S` (Phase 1; any value otherwise).
     #[inline]
     pub fn height(&self, trig: &Trig, s: f64) -> f64 {
         let terms: [f64; TRIG_LANES] =
             std::array::from_fn(|j| self.on_sin[j] * trig.sin[j] + self.on_cos[j] * trig.cos[j]);
-        // Pairwise, as the vector lanes fold.
-        let sum = ((terms[0] + terms[4]) + (terms[2] + terms[6]))
-            + ((terms[1] + terms[5]) + (terms[3] + terms[7]));
-        self.origin + s * self.per_s + sum
+        self.origin + s * self.per_s + fold_lanes(&terms)
     }
+}
+
+/// The sum of the lanes, pairwise as vector lanes fold.
+#[inline]
+fn fold_lanes(t: &[f64; TRIG_LANES]) -> f64 {
+    ((t[0] + t[4]) + (t[2] + t[6])) + ((t[1] + t[5]) + (t[3] + t[7]))
 }
 
 /// The constant coefficients of one phase, built from its bodies.

@@ -11,7 +11,7 @@
 
 use nalgebra::Cholesky;
 
-use super::chain::{PointMap, Trig, N_SEG};
+use super::chain::{HeightMap, PointMap, Trig, N_SEG};
 use super::fast::{
     add_hip_spring, cholesky_solve_block, solve_arrow, solve_spd3, solve_spd4, FastCoefficients,
     LANES,
@@ -111,6 +111,10 @@ pub struct OnyshkoWinter {
     fast: [FastCoefficients; 4],
     /// Per phase and [`Carried`] set: `(Σ_b m_b p_b as a point map, Σ_b m_b)`.
     carried: [[(PointMap, f64); 4]; 4],
+    /// The heights of the same maps, for the vertical reactions.
+    carried_heights: [[HeightMap; 4]; 4],
+    /// Phase 1's hip gap Δ as a height map.
+    hip_gap_height: HeightMap,
 }
 
 /// Sets of segments whose required external force the reactions need.
@@ -169,12 +173,18 @@ impl OnyshkoWinter {
         let carried = layouts
             .each_ref()
             .map(|l| Carried::SEGMENTS.map(|set| mass_weighted(l, set)));
+        let carried_heights = carried
+            .each_ref()
+            .map(|sets| sets.each_ref().map(|(map, _)| HeightMap::new(map)));
+        let hip_gap = layouts[0].hip_gap.unwrap_or(PointMap::fixed(Vec2::zeros()));
         Ok(Self {
             params,
             foot,
             layouts,
             fast,
             carried,
+            carried_heights,
+            hip_gap_height: HeightMap::new(&hip_gap),
         })
     }
 
@@ -668,6 +678,36 @@ impl OnyshkoWinter {
                 right: self.required_force(phase, Carried::All, &trig, qd, qdd),
                 left: None,
             }
+        }
+    }
+
+    /// The vertical components of [`Self::floor_reactions_trig`] (N): `(right, left)`, the
+    /// left one in Phase 1 only. What the simulator watches at every step (the LTO
+    /// criterion, a pulling right pin, the peak vertical reaction), by lanes and without
+    /// the horizontal parts: about a third of the work (tested against the full reactions).
+    pub fn vertical_floor_reactions_trig(
+        &self,
+        phase: Phase,
+        trig: &Trig,
+        qd: &Q,
+        qdd: &Q,
+        s: f64,
+    ) -> (f64, Option<f64>) {
+        let lift = |set: Carried| {
+            let (_, mass) = &self.carried[phase.index()][set as usize];
+            let map = &self.carried_heights[phase.index()][set as usize];
+            map.second_rate(trig, qd, qdd) + mass * self.params.gravity
+        };
+        if phase == Phase::DoubleSupport {
+            let gap = &self.hip_gap_height;
+            let on_left_hip = self.params.hip_stiffness * gap.height(trig, s)
+                + self.params.hip_damping * gap.rate(trig, qd);
+            (
+                lift(Carried::RightLeg) + on_left_hip,
+                Some(lift(Carried::LeftChain) - on_left_hip),
+            )
+        } else {
+            (lift(Carried::All), None)
         }
     }
 

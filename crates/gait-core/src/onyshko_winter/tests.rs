@@ -480,3 +480,39 @@ fn heights_equal_the_positions_y() {
     }
     assert!(worst <= 1e-14, "worst {worst:e}");
 }
+
+/// The lane-wise vertical velocities and accelerations equal the y of the 2-D ones for
+/// every named point, and the vertical floor reactions the y of the full ones, in every
+/// phase at 1 000 random states each (|θ̇| ≤ 5 rad/s, |θ̈| ≤ 50 rad/s²). Sums of ≤ 16
+/// products in another order: velocities ≤ 16 ulps of 5 m/s, accelerations of 50 m/s²
+/// (1e-13, 1e-12); the reactions scale those by the ≤ 80 kg carried plus the spring
+/// (S_k·Δ ≲ 1e4 N in Phase 1), so 1e-9 N.
+#[test]
+fn vertical_rates_and_reactions_equal_the_full_ones() {
+    let m = model();
+    let mut rng = SplitMix(7);
+    let (mut worst_v, mut worst_a, mut worst_r): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    for phase in Phase::ALL {
+        let layout = m.layout(phase);
+        for _ in 0..1000 {
+            let (q, qd) = rng.state(1.0, 5.0);
+            let (_, qdd) = rng.state(0.0, 50.0);
+            let trig = Trig::new(&q);
+            for (map, height) in layout.points.iter().zip(&layout.heights) {
+                worst_v = worst_v.max((map.velocity(&trig, &qd).y - height.rate(&trig, &qd)).abs());
+                let a = map.acceleration(&trig, &qd, &qdd).y;
+                worst_a = worst_a.max((a - height.second_rate(&trig, &qd, &qdd)).abs());
+            }
+            let full = m.floor_reactions_trig(phase, &trig, &qd, &qdd, 0.31);
+            let (right, left) = m.vertical_floor_reactions_trig(phase, &trig, &qd, &qdd, 0.31);
+            worst_r = worst_r.max((full.right.y - right).abs());
+            assert_eq!(full.left.is_some(), left.is_some(), "phase {phase}");
+            if let (Some(f), Some(l)) = (full.left, left) {
+                worst_r = worst_r.max((f.y - l).abs());
+            }
+        }
+    }
+    assert!(worst_v <= 1e-13, "velocity {worst_v:e}");
+    assert!(worst_a <= 1e-12, "acceleration {worst_a:e}");
+    assert!(worst_r <= 1e-9, "reactions {worst_r:e}");
+}

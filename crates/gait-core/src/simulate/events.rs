@@ -111,7 +111,7 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
         let q = y.fixed_rows::<7>(0);
         let model = sys.model;
         Ok(match self.kind {
-            EventKind::LeftToeOff => sys.floor_reactions(t, y)?.left.map_or(0.0, |f| f.y),
+            EventKind::LeftToeOff => sys.vertical_reactions(t, y)?.1.unwrap_or(0.0),
             EventKind::RightFootFlat => q[0] - model.params().beta,
             EventKind::RightHeelOff => {
                 let qdd = sys.accelerations(t, y)?;
@@ -138,7 +138,7 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
                     .map(|&j| trig.sin[j])
                     .fold(f64::INFINITY, f64::min)
             }),
-            EventKind::RightReactionNegative => sys.floor_reactions(t, y)?.right.y,
+            EventKind::RightReactionNegative => sys.vertical_reactions(t, y)?.0,
             EventKind::LeftToeBelowFloor => sys.height(Point::LeftToe, y),
         })
     }

@@ -213,8 +213,10 @@ fn run<I: Integrator<NY>>(
                 } => {
                     if let Ok(y_new) = solver.interpolate(t_new) {
                         if options.track_peak_grf {
-                            if let Ok(r) = observer_sys.floor_reactions(t_new, &y_new) {
-                                peak_grf = peak_grf.max(r.right.y + r.left.map_or(0.0, |l| l.y));
+                            if let Ok((right, left)) =
+                                observer_sys.vertical_reactions(t_new, &y_new)
+                            {
+                                peak_grf = peak_grf.max(right + left.unwrap_or(0.0));
                             }
                         }
                         match options.recording {

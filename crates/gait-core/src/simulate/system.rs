@@ -77,8 +77,8 @@ pub trait MomentFeedback {
 struct Cache {
     accelerations: RefCell<AccelerationsEntry>,
     trig: RefCell<TrigEntry>,
-    /// `(t, y) →` floor reactions.
-    reactions: RefCell<(bool, f64, State, FloorReactions)>,
+    /// `(t, y) →` vertical floor reactions (right, left in Phase 1).
+    reactions: RefCell<(bool, f64, State, VerticalReactions)>,
     /// `t → ` the schedule's moments: RK4's two middle stages share a time, and the
     /// schedule does not depend on the state.
     scheduled: RefCell<Option<(f64, Moments)>>,
@@ -89,6 +89,9 @@ struct Cache {
     /// Set by the observer (event chattering): the next evaluation stops the integration.
     stop: Cell<bool>,
 }
+
+/// Vertical floor reactions (N): right, and left in Phase 1.
+pub type VerticalReactions = (f64, Option<f64>);
 
 /// `(t, y) → (θ̈, joint moments)`.
 #[derive(Default)]
@@ -214,10 +217,23 @@ impl<'a> PhaseSystem<'a> {
         f(&cache.trig)
     }
 
-    /// Floor reactions at `(t, y)` (N), from the cached accelerations and trigonometry;
-    /// cached too (an event function and the peak-GRF observer ask at the same step end).
+    /// Floor reactions at `(t, y)` (N), from the cached accelerations and trigonometry.
     #[inline]
     pub fn floor_reactions(&self, t: f64, y: &State) -> Result<FloorReactions> {
+        let qd = self.velocities(y);
+        let mut qdd = Q::zeros();
+        self.accelerations_into(t, y, &mut qdd)?;
+        Ok(self.with_trig(y, |trig| {
+            self.model
+                .floor_reactions_trig(self.phase, trig, &qd, &qdd, self.s)
+        }))
+    }
+
+    /// The vertical floor reactions at `(t, y)` (N): `(right, left)`, the left one in
+    /// Phase 1 only ([`OnyshkoWinter::vertical_floor_reactions_trig`]). Cached: an event
+    /// function and the peak-GRF observer ask at the same step end.
+    #[inline]
+    pub fn vertical_reactions(&self, t: f64, y: &State) -> Result<VerticalReactions> {
         {
             let (valid, t_last, y_last, r) = &*self.cache.reactions.borrow();
             if *valid && *t_last == t && crate::math::same_values(y_last, y) {
@@ -229,7 +245,7 @@ impl<'a> PhaseSystem<'a> {
         self.accelerations_into(t, y, &mut qdd)?;
         let r = self.with_trig(y, |trig| {
             self.model
-                .floor_reactions_trig(self.phase, trig, &qd, &qdd, self.s)
+                .vertical_floor_reactions_trig(self.phase, trig, &qd, &qdd, self.s)
         });
         let mut cache = self.cache.reactions.borrow_mut();
         (cache.0, cache.1, cache.3) = (true, t, r);
