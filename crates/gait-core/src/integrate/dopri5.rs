@@ -433,6 +433,11 @@ impl<const N: usize> DenseOutput<N> for Dopri5<N> {
             .dense
             .as_ref()
             .ok_or_else(|| not_ready("interpolate"))?;
+        // The step's end first (what `eval` returns there): the event checks ask for it at
+        // every step.
+        if t == d.t_new {
+            return Ok(d.y_new);
+        }
         check_in_step(t, d.t_old, d.t_new)?;
         Ok(d.eval(t))
     }

@@ -209,6 +209,13 @@ impl<const N: usize> FixedStep<N> {
             return Err(not_ready("interpolate"));
         }
         let s = &self.last;
+        // The ends first: the event checks ask for them at every step.
+        if t == s.t1 {
+            return Ok(s.y1);
+        }
+        if t == s.t0 {
+            return Ok(s.y0);
+        }
         check_in_step(t, s.t0, s.t1)?;
         Ok(s.eval(t))
     }

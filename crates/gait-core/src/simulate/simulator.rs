@@ -211,7 +211,14 @@ fn run<I: Integrator<NY>>(
                     t_old: _,
                     t_new,
                 } => {
-                    if let Ok(y_new) = solver.interpolate(t_new) {
+                    // The step's end is the solver's state (no interpolation); a step cut
+                    // short by a terminal event ends inside it.
+                    let y_new = if t_new == solver.t() {
+                        Ok(*solver.y())
+                    } else {
+                        solver.interpolate(t_new)
+                    };
+                    if let Ok(y_new) = y_new {
                         if options.track_peak_grf {
                             if let Ok((right, left)) =
                                 observer_sys.vertical_reactions(t_new, &y_new)
