@@ -352,9 +352,11 @@ impl OnyshkoWinter {
             let solved = unsafe { self.accelerations_q_avx2(phase, q, qd, moments, s) };
             return Self::solved(phase, solved);
         }
-        let mut trig = Trig::PADDING;
-        let solved = self.accelerations_and_trig_generic(phase, q, qd, moments, s, &mut trig);
-        Self::solved(phase, solved)
+        let trig = Trig::new_portable::<false>(q);
+        Self::solved(
+            phase,
+            self.accelerations_portable(phase, &trig, qd, moments, s),
+        )
     }
 
     /// [`Self::accelerations`] compiled for AVX2 and FMA, fused: one call, the trigonometry
@@ -404,38 +406,11 @@ impl OnyshkoWinter {
                 unsafe { self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig) };
             return Self::solved(phase, solved);
         }
-        let solved = self.accelerations_and_trig_generic(phase, q, qd, moments, s, trig);
-        Self::solved(phase, solved)
-    }
-
-    /// [`Self::accelerations_and_trig_avx2`] for any CPU, out of line so that the dispatch
-    /// above stays a few instructions.
-    #[inline(never)]
-    #[allow(clippy::too_many_arguments)] // the inputs of an evaluation plus its two outputs
-    fn accelerations_and_trig_generic(
-        &self,
-        phase: Phase,
-        q: &Q,
-        qd: &Q,
-        moments: &Moments,
-        s: f64,
-        trig: &mut Trig,
-    ) -> Option<Q> {
         *trig = Trig::new_portable::<false>(q);
-        self.accelerations_portable(phase, trig, qd, moments, s)
-    }
-
-    /// [`Self::accelerations_avx2`] for any CPU, out of line (as above).
-    #[inline(never)]
-    fn accelerations_generic(
-        &self,
-        phase: Phase,
-        trig: &Trig,
-        qd: &Q,
-        moments: &Moments,
-        s: f64,
-    ) -> Option<Q> {
-        self.accelerations_portable(phase, trig, qd, moments, s)
+        Self::solved(
+            phase,
+            self.accelerations_portable(phase, trig, qd, moments, s),
+        )
     }
 
     /// [`Self::accelerations`] with the trigonometry of θ already done (the simulator
@@ -455,8 +430,10 @@ impl OnyshkoWinter {
             let solved = unsafe { self.accelerations_avx2(phase, trig, qd, moments, s) };
             return Self::solved(phase, solved);
         }
-        let solved = self.accelerations_generic(phase, trig, qd, moments, s);
-        Self::solved(phase, solved)
+        Self::solved(
+            phase,
+            self.accelerations_portable(phase, trig, qd, moments, s),
+        )
     }
 
     /// θ̈, or the error for a mass matrix that is not positive definite.
