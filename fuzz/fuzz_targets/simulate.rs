@@ -284,6 +284,7 @@ fuzz_target!(|data: &[u8]| {
         wall_clock_budget: None,
         track_peak_grf: opts & 32 == 0,
         strict_contacts: opts & 64 != 0,
+        stop_at_breakpoints: opts & 128 == 0,
     };
 
     let first = simulate(&model, &schedule, &start, &options);
