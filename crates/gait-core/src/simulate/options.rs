@@ -216,7 +216,9 @@ pub struct SimOptions {
     /// 1e-8 it takes 2 426 instead of 3 476 evaluations, and LHS lands within 1e-7 s of
     /// the converged time instead of 6e-6 s; the price is at least one step per knot
     /// interval, so loose tolerances cost more (rtol 1e-6: 1 784 instead of 1 208
-    /// evaluations, for 4.5e-6 s instead of 1.3e-4 s). Fixed-step methods keep their grid.
+    /// evaluations, for 4.5e-6 s instead of 1.3e-4 s). A table sampled much more finely
+    /// than the steps DOPRI5 would take (say 10 kHz) makes every step end on a knot: turn
+    /// this off for such inputs. Fixed-step methods keep their grid.
     pub stop_at_breakpoints: bool,
 }
 

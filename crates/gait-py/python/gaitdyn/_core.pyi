@@ -340,7 +340,8 @@ class Scenario:
     t_max, record_dt, impact, strict_contacts, stop_at_breakpoints, max_events,
     wall_clock_budget``; the others keep the scenario's values. ``stop_at_breakpoints``
     (default True): DOPRI5 ends a step at every knot of a tabulated moment input and at
-    the edges of a perturbation's time window."""
+    the edges of a perturbation's time window (turn it off for a table sampled much more
+    finely than DOPRI5's steps)."""
 
     @staticmethod
     def normal_walking() -> Scenario: ...
