@@ -14,14 +14,15 @@ pub const G_TABLE_A1: Real = 9.807;
 
 /// Whether two vectors hold the same values (`==` on every component, so never for NaN),
 /// compared without early exit: one vector compare per register instead of a branch per
-/// component (the evaluation caches compare a state at every look-up).
+/// component (the evaluation caches compare a state at every look-up). `a` is compared
+/// with the first `M` components of `b` (`M ≤ N`, checked at compile time).
 #[inline]
-pub fn same_values<const N: usize>(a: &Vector<N>, b: &Vector<N>) -> bool {
+pub fn same_values<const M: usize, const N: usize>(a: &Vector<M>, b: &Vector<N>) -> bool {
+    const { assert!(M <= N) };
     a.iter()
         .zip(b.iter())
         .fold(true, |same, (x, y)| same & (x == y))
 }
-
 /// Unit vector at angle `t` from the forward horizontal: e(t) = (cos t, sin t).
 #[inline]
 pub fn unit(t: Real) -> Vec2 {

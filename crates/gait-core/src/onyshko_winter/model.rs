@@ -71,7 +71,7 @@ impl Energy {
 }
 
 /// Floor reactions (N), the force the floor exerts on the body at each contact.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct FloorReactions {
     /// On the right foot: at the heel (phases 1–2), the whole foot (3), the toe (4).
     pub right: Vec2,

@@ -4,10 +4,9 @@ use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
 use crate::integrate::OdeSystem;
-use crate::math::Vec2;
 use crate::math::Vector;
 use crate::onyshko_winter::chain::Trig;
-use crate::onyshko_winter::{FloorReactions, Moments, OnyshkoWinter, Phase, Point, Q};
+use crate::onyshko_winter::{Moments, OnyshkoWinter, Phase, Point, Q};
 use crate::schedule::MomentSchedule;
 use crate::{GaitError, Result};
 
@@ -130,12 +129,7 @@ impl Default for TrigEntry {
 impl TrigEntry {
     #[inline]
     fn is_at(&self, y: &State) -> bool {
-        self.valid
-            && self
-                .q
-                .iter()
-                .zip(y.iter())
-                .fold(true, |same, (a, b)| same & (a == b))
+        self.valid && crate::math::same_values(&self.q, y)
     }
 }
 
@@ -217,18 +211,6 @@ impl<'a> PhaseSystem<'a> {
         f(&cache.trig)
     }
 
-    /// Floor reactions at `(t, y)` (N), from the cached accelerations and trigonometry.
-    #[inline]
-    pub fn floor_reactions(&self, t: f64, y: &State) -> Result<FloorReactions> {
-        let qd = self.velocities(y);
-        let mut qdd = Q::zeros();
-        self.accelerations_into(t, y, &mut qdd)?;
-        Ok(self.with_trig(y, |trig| {
-            self.model
-                .floor_reactions_trig(self.phase, trig, &qd, &qdd, self.s)
-        }))
-    }
-
     /// The vertical floor reactions at `(t, y)` (N): `(right, left)`, the left one in
     /// Phase 1 only ([`OnyshkoWinter::vertical_floor_reactions_trig`]). Cached: an event
     /// function and the peak-GRF observer ask at the same step end.
@@ -253,14 +235,7 @@ impl<'a> PhaseSystem<'a> {
         Ok(r)
     }
 
-    /// Position of a named point at `y` (m).
-    #[inline]
-    pub fn point(&self, point: Point, y: &State) -> Vec2 {
-        let map = self.model.layout(self.phase).point(point);
-        self.with_trig(y, |trig| map.position(trig, self.s))
-    }
-
-    /// Height of a named point at `y` (m): [`Self::point`]'s y, to rounding.
+    /// Height of a named point at `y` (m): the y of its position, to rounding.
     #[inline]
     pub fn height(&self, point: Point, y: &State) -> f64 {
         let map = self.model.layout(self.phase).height(point);
@@ -333,7 +308,9 @@ impl<'a> PhaseSystem<'a> {
 
     /// θ̈ at `(t, y)` into `qdd`: from the cache if it was computed there; otherwise solved
     /// (with the cached trigonometry if an event function just did it here, else both in
-    /// one call) and cached.
+    /// one call) and cached. An out-parameter because a `Result<Q>` is ≈ 90 bytes (the
+    /// error's size) moved at every call: the step-end paths through
+    /// [`Self::accelerations`] measured 1.3 M instructions more per simulated RK4 step.
     #[inline]
     fn accelerations_into(&self, t: f64, y: &State, qdd: &mut Q) -> Result<()> {
         {
