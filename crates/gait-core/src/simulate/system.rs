@@ -370,6 +370,8 @@ impl OdeSystem<NY> for PhaseSystem<'_> {
         self.check_limits(t)?;
         let mut qdd = Q::zeros();
         self.accelerations_into(t, y, &mut qdd)?;
+        // `velocities(y)`, written in place (returning it measured +1.5 M instructions per
+        // simulated RK4 step).
         dydt.fixed_rows_mut::<7>(0).copy_from(&y.fixed_rows::<7>(7));
         if self.phase == Phase::FootFlat {
             dydt[0] = 0.0;
