@@ -7,7 +7,7 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use gait_core::integrate::EventFunction;
 use gait_core::onyshko_winter::Phase;
 use gait_core::schedule::{MomentSchedule, Perturbation, Window};
-use gait_core::simulate::events::watched;
+use gait_core::simulate::events::{watched, Watch};
 use gait_core::simulate::fixtures::synthetic_step;
 use gait_core::simulate::system::{join, PhaseSystem};
 use gait_core::simulate::{simulate, IntegratorChoice, Recording, SimOptions};
@@ -91,6 +91,7 @@ fn event_functions(c: &mut Criterion) {
     for phase in Phase::ALL {
         let mut watch = watched(phase, sc.options.fall, false);
         let mut sys = PhaseSystem::new(&model, &sc.schedule, phase, 0.0, sc.initial.s);
+        let mut g = vec![0.0; watch.len()];
         let mut n = 0u32;
         group.bench_function(format!("phase{}", phase.number()), |b| {
             b.iter_batched(
@@ -101,9 +102,8 @@ fn event_functions(c: &mut Criterion) {
                     join(&theta, &sc.initial.omega.into())
                 },
                 |y| {
-                    for w in watch.iter_mut() {
-                        let _ = black_box(w.g.value(0.01, &y, &mut sys));
-                    }
+                    // One batch, as the simulator asks at every step's end.
+                    let _ = black_box(Watch::values(&mut watch, 0.01, &y, &mut sys, &mut g));
                 },
                 BatchSize::SmallInput,
             )

@@ -2,18 +2,24 @@
 //! `t_end` or to the first terminal event, whichever comes first.
 //!
 //! ```text
-//! init(t0, y0) → loop { step(t_end) → Accepted? → locate_event … → observe } → Finish
+//! init(t0, y0) → loop { step(t_end) → Accepted? → all g at t_new → locate crossings … → observe } → Finish
 //! ```
 //!
 //! A hybrid simulation calls it once per phase: apply the reset map (impact, new contact set)
 //! to `Finish::y` at `Finish::t`, pick the next phase's events, and call it again. It follows
 //! the loop of diffsol's `examples/bouncing-ball`.
 
-use super::events::{locate_event, Event, EventFunction, EventHit};
+use super::events::{locate_in_step, values_at, Event, EventFunction, EventHit};
+#[cfg(doc)]
+use super::locate_event;
 use super::root::RootOptions;
 use super::{Integrator, OdeSystem, StepOutcome};
 use crate::math::Vector;
 use crate::{GaitError, Result};
+
+/// Events whose values [`integrate_to`] keeps on the stack; it allocates one buffer per call
+/// for more.
+const INLINE_EVENTS: usize = 16;
 
 /// Why [`integrate_to`] returned.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,6 +64,11 @@ pub enum Progress<'a, I, const N: usize> {
 /// Integrates from `(t0, y0)` until `t_end` or the first terminal event, reporting every step
 /// and event to `observe`. It calls `integ.init` and resets the events' remembered values,
 /// so it is safe to call again right after a reset map, even at the same time.
+///
+/// At every step's end it asks for all the event values at once
+/// ([`EventFunction::values`]), compares their signs with those at the step's start (the
+/// previous step's end) and locates only the events that cross, as [`locate_event`] does.
+/// Nothing is allocated for up to 16 events.
 ///
 /// ```
 /// use gait_core::integrate::{integrate_to, Direction, Dopri5, Dopri5Options, Event, OdeSystem,
@@ -121,6 +132,23 @@ where
     for event in events.iter_mut() {
         event.reset();
     }
+    // g of every event at the start of the current step, at its end, and at a non-terminal
+    // hit inside it, each from one `EventFunction::values` call; the end values become the
+    // next step's start values. On the stack for up to `INLINE_EVENTS` events.
+    let n = events.len();
+    let mut inline = [0.0; 3 * INLINE_EVENTS];
+    let mut heap = Vec::new();
+    let buffer: &mut [f64] = if n <= INLINE_EVENTS {
+        &mut inline[..3 * n]
+    } else {
+        heap.resize(3 * n, 0.0);
+        &mut heap
+    };
+    let (mut g_old, rest) = buffer.split_at_mut(n);
+    let (mut g_new, g_hit) = rest.split_at_mut(n);
+    if !events.is_empty() {
+        values_at(events, t0, y0, sys, g_old)?;
+    }
     loop {
         let t_stop = if integ.stops_at_breakpoints() {
             t_end.min(sys.breakpoint_after(integ.t()))
@@ -135,24 +163,38 @@ where
                 stop: Stop::GaveUp(outcome),
             });
         };
-        // Every hit is strictly after `t_from` (the root finder stays inside the bracket),
-        // so this loop ends.
-        let mut t_from = t_old;
-        while let Some(hit) = locate_event(events, sys, &*integ, t_from, opts)? {
-            observe(Progress::Event(&hit));
-            if hit.terminal {
-                observe(Progress::Step {
-                    solver: &*integ,
-                    t_old,
-                    t_new: hit.t,
-                });
-                return Ok(Finish {
-                    t: hit.t,
-                    y: hit.y,
-                    stop: Stop::Event(hit),
-                });
+        if !events.is_empty() {
+            let y_new = integ.interpolate(t_new)?;
+            values_at(events, t_new, &y_new, sys, g_new)?;
+            // Every hit is strictly after `t_from` (the root finder stays inside the
+            // bracket), so this loop ends.
+            let mut t_from = t_old;
+            let mut from_hit = false;
+            loop {
+                let g_from = if from_hit { &*g_hit } else { &*g_old };
+                let Some(hit) =
+                    locate_in_step(events, sys, &*integ, (t_from, g_from), (t_new, g_new), opts)?
+                else {
+                    break;
+                };
+                observe(Progress::Event(&hit));
+                if hit.terminal {
+                    observe(Progress::Step {
+                        solver: &*integ,
+                        t_old,
+                        t_new: hit.t,
+                    });
+                    return Ok(Finish {
+                        t: hit.t,
+                        y: hit.y,
+                        stop: Stop::Event(hit),
+                    });
+                }
+                // Look on from the non-terminal event, with g there.
+                values_at(events, hit.t, &hit.y, sys, g_hit)?;
+                (t_from, from_hit) = (hit.t, true);
             }
-            t_from = hit.t;
+            std::mem::swap(&mut g_old, &mut g_new);
         }
         observe(Progress::Step {
             solver: &*integ,

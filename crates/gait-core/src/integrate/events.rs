@@ -59,6 +59,32 @@ pub trait EventFunction<S: ?Sized, const N: usize> {
     /// # Errors
     /// Whatever the model reports.
     fn value(&mut self, t: f64, y: &Vector<N>, sys: &mut S) -> Result<f64>;
+
+    /// g of every event of `events` at one `(t, y)`, into `g` (one value per event, same
+    /// order). [`integrate_to`](super::integrate_to) calls it once per step end, and
+    /// [`value`](Self::value) only inside a step that has a crossing.
+    ///
+    /// The default asks each event in turn. Override it when the events share work at a
+    /// point (one trigonometry look-up for several heights, say): the step-end check is then
+    /// one call rather than one per event.
+    ///
+    /// # Errors
+    /// Whatever the model reports.
+    fn values(
+        events: &mut [Event<Self, N>],
+        t: f64,
+        y: &Vector<N>,
+        sys: &mut S,
+        g: &mut [f64],
+    ) -> Result<()>
+    where
+        Self: Sized,
+    {
+        for (event, g) in events.iter_mut().zip(g) {
+            *g = event.g.value(t, y, sys)?;
+        }
+        Ok(())
+    }
 }
 
 impl<S: ?Sized, F, const N: usize> EventFunction<S, N> for F
@@ -92,8 +118,10 @@ struct Sample<const N: usize> {
 
 /// An event function with its direction and terminal flag.
 ///
-/// It remembers g at the end of the last step it saw, keyed by `(t, y)`; after anything else
-/// g depends on changes (say a phase flag inside the system), call [`reset`](Event::reset).
+/// For [`locate_event`] it remembers g at the end of the last step it saw, keyed by `(t, y)`;
+/// after anything else g depends on changes (say a phase flag inside the system), call
+/// [`reset`](Event::reset). [`integrate_to`](super::integrate_to) keeps the values of all
+/// its events itself, from one [`EventFunction::values`] call per step.
 #[derive(Debug, Clone)]
 pub struct Event<G, const N: usize> {
     /// The event function.
@@ -161,6 +189,22 @@ fn check_finite(g: f64, t: f64) -> Result<()> {
             format!("returned {g} at t = {t}"),
         ))
     }
+}
+
+/// [`EventFunction::values`] at `(t, y)`, each value checked to be finite.
+pub(crate) fn values_at<S, G, const N: usize>(
+    events: &mut [Event<G, N>],
+    t: f64,
+    y: &Vector<N>,
+    sys: &mut S,
+    g: &mut [f64],
+) -> Result<()>
+where
+    S: ?Sized,
+    G: EventFunction<S, N>,
+{
+    G::values(events, t, y, sys, g)?;
+    g.iter().try_for_each(|&v| check_finite(v, t))
 }
 
 /// An event located in a step.
@@ -248,42 +292,119 @@ where
     for (index, event) in events.iter_mut().enumerate() {
         let g_from = event.value_at(t_from, &y_from, sys)?;
         let g_new = event.value_at(t_new, &y_new, sys)?;
-        // Zero at the start: not armed in this step (no re-trigger after a restart).
-        let crossing = if g_from > 0.0 && g_new <= 0.0 {
-            Direction::Falling
-        } else if g_from < 0.0 && g_new >= 0.0 {
-            Direction::Rising
-        } else {
-            continue;
-        };
-        if !event.direction.accepts(crossing) {
-            continue;
-        }
-        let g = &mut event.g;
-        let bracket = find_root(
-            |t| {
-                let y = dense.interpolate(t)?;
-                let v = g.value(t, &y, sys)?;
-                check_finite(v, t)?;
-                Ok(v)
-            },
+        consider_crossing(
+            &mut best,
+            index,
+            event,
+            sys,
+            dense,
             (t_from, g_from),
             (t_new, g_new),
             opts,
         )?;
-        let earlier = match best {
-            None => true,
-            Some(b) => bracket.hi < b.t,
-        };
-        if earlier {
-            best = Some(EventHit {
-                index,
-                t: bracket.hi,
-                y: dense.interpolate(bracket.hi)?,
-                crossing,
-                terminal: event.terminal,
-            });
+    }
+    Ok(best)
+}
+
+/// True if g goes from positive to zero or below, or from negative to zero or above. Zero at
+/// the start is not a crossing: the event is not armed in that step (no re-trigger after a
+/// restart at it).
+#[inline]
+fn changes_sign(g_from: f64, g_new: f64) -> bool {
+    (g_from > 0.0 && g_new <= 0.0) || (g_from < 0.0 && g_new >= 0.0)
+}
+
+/// The wanted crossing of `event` between `(t_from, g_from)` and `(t_new, g_new)`, if any,
+/// located on `dense` and kept in `best` when it is the earliest so far (an earlier index
+/// wins a tie). Shared by [`locate_event`] and [`locate_in_step`].
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn consider_crossing<S, G, D, const N: usize>(
+    best: &mut Option<EventHit<N>>,
+    index: usize,
+    event: &mut Event<G, N>,
+    sys: &mut S,
+    dense: &D,
+    (t_from, g_from): (f64, f64),
+    (t_new, g_new): (f64, f64),
+    opts: &RootOptions,
+) -> Result<()>
+where
+    S: ?Sized,
+    G: EventFunction<S, N>,
+    D: DenseOutput<N> + ?Sized,
+{
+    if !changes_sign(g_from, g_new) {
+        return Ok(());
+    }
+    let crossing = if g_from > 0.0 {
+        Direction::Falling
+    } else {
+        Direction::Rising
+    };
+    if !event.direction.accepts(crossing) {
+        return Ok(());
+    }
+    let g = &mut event.g;
+    let bracket = find_root(
+        |t| {
+            let y = dense.interpolate(t)?;
+            let v = g.value(t, &y, sys)?;
+            check_finite(v, t)?;
+            Ok(v)
+        },
+        (t_from, g_from),
+        (t_new, g_new),
+        opts,
+    )?;
+    if best.is_none_or(|b| bracket.hi < b.t) {
+        *best = Some(EventHit {
+            index,
+            t: bracket.hi,
+            y: dense.interpolate(bracket.hi)?,
+            crossing,
+            terminal: event.terminal,
+        });
+    }
+    Ok(())
+}
+
+/// [`locate_event`] for a driver that already has g at both ends: `g_from[i]`, `g_new[i]`
+/// are event `i`'s values at `t_from` and at the step's end `t_new`
+/// ([`EventFunction::values`]). g is evaluated only to locate a crossing.
+pub(crate) fn locate_in_step<S, G, D, const N: usize>(
+    events: &mut [Event<G, N>],
+    sys: &mut S,
+    dense: &D,
+    (t_from, g_from): (f64, &[f64]),
+    (t_new, g_new): (f64, &[f64]),
+    opts: &RootOptions,
+) -> Result<Option<EventHit<N>>>
+where
+    S: ?Sized,
+    G: EventFunction<S, N>,
+    D: DenseOutput<N> + ?Sized,
+{
+    let mut best: Option<EventHit<N>> = None;
+    if t_from == t_new {
+        return Ok(best);
+    }
+    for (index, ((event, &g_from), &g_new)) in events.iter_mut().zip(g_from).zip(g_new).enumerate()
+    {
+        // Most steps cross nothing: the sign test first, in line.
+        if !changes_sign(g_from, g_new) {
+            continue;
         }
+        consider_crossing(
+            &mut best,
+            index,
+            event,
+            sys,
+            dense,
+            (t_from, g_from),
+            (t_new, g_new),
+            opts,
+        )?;
     }
     Ok(best)
 }

@@ -338,6 +338,63 @@ fn locates_the_oscillator_zero_at_half_pi() {
     assert_eq!((end.t, end.y), (hit.t, hit.y));
 }
 
+/// x = cos t crossing the level `self.0` (falling for t in (0, π)).
+struct Level(f64);
+
+impl<S: ?Sized> EventFunction<S, 2> for Level {
+    fn value(&mut self, _t: f64, y: &Vector<2>, _sys: &mut S) -> Result<f64> {
+        Ok(y[0] - self.0)
+    }
+}
+
+/// Many non-terminal events in one step, then a terminal one: the driver reports every
+/// crossing, in time order, each located within 1e-9 s of the exact time (the levels are
+/// cos t_k for t_k = 0.3 + 0.001 k, a few DOPRI5 steps), whether it keeps the
+/// events' values on the stack (10 events) or on the heap (more than its 16).
+#[test]
+fn many_events_in_one_step_are_all_reported_in_order() {
+    for n in [10, 40] {
+        let t_k = |k: usize| 0.3 + 0.001 * k as f64;
+        let mut events: Vec<Event<Level, 2>> = (0..n)
+            .rev() // out of time order in the slice
+            .map(|k| Event::new(Level(t_k(k).cos()), Direction::Falling))
+            .collect();
+        events.push(Event::terminal(Level(0.0), Direction::Falling));
+        let mut hits = Vec::new();
+        let mut steps = Vec::new();
+        let end = integrate_to(
+            &mut tight(),
+            &mut Oscillator,
+            0.0,
+            &Vector::<2>::new(1.0, 0.0),
+            10.0,
+            &mut events,
+            &RootOptions::default(),
+            |p| match p {
+                Progress::Event(hit) => hits.push((hit.index, hit.t)),
+                Progress::Step { t_old, t_new, .. } => steps.push((t_old, t_new)),
+            },
+        )
+        .unwrap();
+        assert!(
+            matches!(end.stop, Stop::Event(hit) if hit.index == n),
+            "{n}"
+        );
+        assert!((end.t - FRAC_PI_2).abs() < 1e-9);
+        assert_eq!(hits.len(), n + 1, "{n}");
+        for (i, &(index, t)) in hits[..n].iter().enumerate() {
+            assert_eq!(index, n - 1 - i, "{n}: hit {i}");
+            assert!((t - t_k(i)).abs() < 1e-9, "{n}: hit {i} at {t}");
+        }
+        // Several crossings in one step: the search went on from non-terminal hits.
+        let most_in_a_step = steps
+            .iter()
+            .map(|(a, b)| hits.iter().filter(|&&(_, t)| *a < t && t <= *b).count())
+            .max();
+        assert!(most_in_a_step >= Some(3), "{n}: {most_in_a_step:?}");
+    }
+}
+
 /// y = v t − g t²/2 returns to 0 at 2v/g. The solution is a quadratic, which DOPRI5 (order 5,
 /// dense order 4) and RK4 + Hermite (cubic) reproduce to round-off, so only the root finder's
 /// 1e-12 bracket remains. The throw starts at g = 0 exactly: that must not count as an event.

@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use super::options::FallCriteria;
 use super::system::{PhaseSystem, State, NY};
 use crate::integrate::{Direction, Event, EventFunction};
+use crate::onyshko_winter::chain::Trig;
 use crate::onyshko_winter::{Phase, Point};
 use crate::Result;
 
@@ -106,41 +107,99 @@ pub struct Watch {
     pub fall: FallCriteria,
 }
 
-impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
-    fn value(&mut self, t: f64, y: &State, sys: &mut PhaseSystem<'a>) -> Result<f64> {
-        let q = y.fixed_rows::<7>(0);
-        let model = sys.model;
-        Ok(match self.kind {
+impl Watch {
+    /// g for the kinds that need the model's dynamics (θ̈, reactions); `None` for the
+    /// others, which [`Self::geometric_value`] gives from the trigonometry alone.
+    #[inline]
+    fn dynamic_value(&self, t: f64, y: &State, sys: &PhaseSystem<'_>) -> Result<Option<f64>> {
+        Ok(Some(match self.kind {
             EventKind::LeftToeOff => sys.vertical_reactions(t, y)?.1.unwrap_or(0.0),
-            EventKind::RightFootFlat => q[0] - model.params().beta,
+            EventKind::RightReactionNegative => sys.vertical_reactions(t, y)?.0,
             EventKind::RightHeelOff => {
                 let qdd = sys.accelerations(t, y)?;
                 let qd = sys.velocities(y);
                 let moments = sys.moments(t, y);
+                let model = sys.model;
                 sys.with_trig(y, |trig| {
                     model.right_foot_moment_about_toe_trig(trig, &qd, &qdd, &moments)
                 })
             }
-            EventKind::LeftHeelStrike => sys.height(Point::LeftHeel, y),
+            _ => return Ok(None),
+        }))
+    }
+
+    /// True for the kinds of [`Self::dynamic_value`].
+    #[inline]
+    fn is_dynamic(&self) -> bool {
+        matches!(
+            self.kind,
+            EventKind::LeftToeOff | EventKind::RightReactionNegative | EventKind::RightHeelOff
+        )
+    }
+
+    /// g for the kinds that depend on θ only (angles, and heights from the phase's maps),
+    /// with `trig` the cosines and sines of θ at `y`; NaN for the kinds of
+    /// [`Self::dynamic_value`].
+    #[inline]
+    fn geometric_value(&self, y: &State, trig: &Trig, sys: &PhaseSystem<'_>) -> f64 {
+        let layout = sys.model.layout(sys.phase);
+        let height = |point: Point| layout.height(point).height(trig, sys.s);
+        match self.kind {
+            EventKind::RightFootFlat => y[0] - sys.model.params().beta,
+            EventKind::LeftHeelStrike => height(Point::LeftHeel),
             EventKind::FallHatTilt => {
-                self.fall.max_hat_tilt - (q[3] - std::f64::consts::FRAC_PI_2).abs()
+                self.fall.max_hat_tilt - (y[3] - std::f64::consts::FRAC_PI_2).abs()
             }
-            EventKind::FallHipLow => sys.height(Point::RightHip, y) - self.fall.min_hip_height,
-            EventKind::FallKneeBelowFloor => {
-                let r = sys.height(Point::RightKnee, y);
-                let l = sys.height(Point::LeftKnee, y);
-                r.min(l)
-            }
+            EventKind::FallHipLow => height(Point::RightHip) - self.fall.min_hip_height,
+            EventKind::FallKneeBelowFloor => height(Point::RightKnee).min(height(Point::LeftKnee)),
             // θ2, θ3 (right shank, thigh), θ5, θ6 (left thigh, shank).
-            EventKind::FallLegInverted => sys.with_trig(y, |trig| {
-                [1, 2, 4, 5]
-                    .iter()
-                    .map(|&j| trig.sin[j])
-                    .fold(f64::INFINITY, f64::min)
-            }),
-            EventKind::RightReactionNegative => sys.vertical_reactions(t, y)?.0,
-            EventKind::LeftToeBelowFloor => sys.height(Point::LeftToe, y),
-        })
+            EventKind::FallLegInverted => trig.sin[1]
+                .min(trig.sin[2])
+                .min(trig.sin[4].min(trig.sin[5])),
+            EventKind::LeftToeBelowFloor => height(Point::LeftToe),
+            EventKind::LeftToeOff | EventKind::RightReactionNegative | EventKind::RightHeelOff => {
+                f64::NAN
+            }
+        }
+    }
+}
+
+impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
+    fn value(&mut self, t: f64, y: &State, sys: &mut PhaseSystem<'a>) -> Result<f64> {
+        if let Some(g) = self.dynamic_value(t, y, sys)? {
+            return Ok(g);
+        }
+        Ok(sys.with_trig(y, |trig| self.geometric_value(y, trig, sys)))
+    }
+
+    /// All of a phase's events at one step end: the dynamic ones first (θ̈ and the
+    /// reactions come from the system's cache), then every geometric one under a single
+    /// look-up of the trigonometry.
+    fn values(
+        events: &mut [Event<Self, NY>],
+        t: f64,
+        y: &State,
+        sys: &mut PhaseSystem<'a>,
+        g: &mut [f64],
+    ) -> Result<()> {
+        let mut any_geometric = false;
+        for (event, g) in events.iter().zip(g.iter_mut()) {
+            if event.g.is_dynamic() {
+                *g = event.g.dynamic_value(t, y, sys)?.unwrap_or(f64::NAN);
+            } else {
+                any_geometric = true;
+            }
+        }
+        if any_geometric {
+            sys.with_trig(y, |trig| {
+                for (event, g) in events.iter().zip(g.iter_mut()) {
+                    if !event.g.is_dynamic() {
+                        *g = event.g.geometric_value(y, trig, sys);
+                    }
+                }
+            });
+        }
+        Ok(())
     }
 }
 

@@ -522,3 +522,48 @@ fn an_aborted_step_reports_where_it_stopped() {
     let y_last: [f64; 7] = std::array::from_fn(|i| last.y[i]);
     assert_eq!(result.summary.final_theta, y_last);
 }
+
+/// The step-end check evaluates a phase's events in one batch (`Watch::values`: the dynamic
+/// ones, then every geometric one under one look-up of the trigonometry). It must give each
+/// event exactly what that event gives alone on a fresh system (no cache shared): the same
+/// formulas, so bitwise equal, in every phase and with every optional event watched.
+#[test]
+fn batch_event_values_equal_one_at_a_time() {
+    use crate::integrate::EventFunction;
+    use events::{watched, Watch};
+    use system::PhaseSystem;
+
+    let (model, _, init) = synthetic_step();
+    let schedule = constant([12.0, -8.0, 15.0, -20.0, 5.0, 3.0]);
+    let fall = FallCriteria {
+        knee_below_floor: true,
+        leg_inverted: true,
+        ..FallCriteria::default()
+    };
+    let mut rng = SplitMix(17);
+    for phase in Phase::ALL {
+        for strict in [false, true] {
+            let mut events = watched(phase, fall, strict);
+            assert!(events.len() >= 5, "{phase:?}");
+            for _ in 0..20 {
+                let (q, qd) = rng.state(0.05, 1.0);
+                let y = join(&q, &qd);
+                let t = rng.uniform(0.0, 0.5);
+                let mut sys = PhaseSystem::new(&model, &schedule, phase, 0.0, init.s);
+                let mut batch = vec![f64::NAN; events.len()];
+                Watch::values(&mut events, t, &y, &mut sys, &mut batch).unwrap();
+                for (event, &g) in events.iter_mut().zip(&batch) {
+                    let mut alone = PhaseSystem::new(&model, &schedule, phase, 0.0, init.s);
+                    let g_alone = event.g.value(t, &y, &mut alone).unwrap();
+                    assert!(g.is_finite(), "{:?} in {phase:?}", event.g.kind);
+                    assert_eq!(
+                        g.to_bits(),
+                        g_alone.to_bits(),
+                        "{:?} in {phase:?}: batch {g}, alone {g_alone}",
+                        event.g.kind
+                    );
+                }
+            }
+        }
+    }
+}
