@@ -389,22 +389,20 @@ where
     if t_from == t_new {
         return Ok(best);
     }
-    for (index, ((event, &g_from), &g_new)) in events.iter_mut().zip(g_from).zip(g_new).enumerate()
-    {
-        // Most steps cross nothing: the sign test first, in line.
-        if !changes_sign(g_from, g_new) {
-            continue;
+    // Most steps cross nothing: the sign test alone first, over the values.
+    for (index, (&g_from, &g_new)) in g_from.iter().zip(g_new).enumerate() {
+        if changes_sign(g_from, g_new) {
+            consider_crossing(
+                &mut best,
+                index,
+                &mut events[index],
+                sys,
+                dense,
+                (t_from, g_from),
+                (t_new, g_new),
+                opts,
+            )?;
         }
-        consider_crossing(
-            &mut best,
-            index,
-            event,
-            sys,
-            dense,
-            (t_from, g_from),
-            (t_new, g_new),
-            opts,
-        )?;
     }
     Ok(best)
 }

@@ -18,53 +18,56 @@ use super::{OdeSystem, Stats, StepOutcome};
 use crate::math::Vector;
 use crate::{GaitError, Result};
 
-/// End values of the last accepted step.
+/// One point of the solution: the time, the state and f there.
 #[derive(Debug, Clone, Copy)]
-struct HermiteStep<const N: usize> {
-    t0: f64,
-    t1: f64,
-    y0: Vector<N>,
-    y1: Vector<N>,
-    f0: Vector<N>,
-    f1: Vector<N>,
+struct Node<const N: usize> {
+    t: f64,
+    y: Vector<N>,
+    f: Vector<N>,
 }
 
-impl<const N: usize> HermiteStep<N> {
-    fn eval(&self, t: f64) -> Vector<N> {
-        if t == self.t0 {
-            return self.y0;
+impl<const N: usize> Node<N> {
+    fn zeros() -> Self {
+        Self {
+            t: 0.0,
+            y: Vector::zeros(),
+            f: Vector::zeros(),
         }
-        if t == self.t1 {
-            return self.y1;
-        }
-        let h = self.t1 - self.t0;
-        let th = (t - self.t0) / h;
-        let dy = self.y1 - self.y0;
-        // (1−2θ)(y1 − y0) + (θ−1) h f0 + θ h f1
-        let mut bracket = dy * (1.0 - 2.0 * th);
-        bracket.axpy((th - 1.0) * h, &self.f0, 1.0);
-        bracket.axpy(th * h, &self.f1, 1.0);
-        let mut u = self.y0 + dy * th;
-        u.axpy(th * (th - 1.0), &bracket, 1.0);
-        u
     }
+}
+
+/// The cubic Hermite interpolant of the step from `a` to `b` at `t` (module docs).
+fn hermite<const N: usize>(a: &Node<N>, b: &Node<N>, t: f64) -> Vector<N> {
+    let h = b.t - a.t;
+    let th = (t - a.t) / h;
+    let dy = b.y - a.y;
+    // (1−2θ)(y1 − y0) + (θ−1) h f0 + θ h f1
+    let mut bracket = dy * (1.0 - 2.0 * th);
+    bracket.axpy((th - 1.0) * h, &a.f, 1.0);
+    bracket.axpy(th * h, &b.f, 1.0);
+    let mut u = a.y + dy * th;
+    u.axpy(th * (th - 1.0), &bracket, 1.0);
+    u
 }
 
 /// State of a fixed-step integrator. Times are `t_grid0 + n h`, not sums of `h`, so the grid
 /// does not drift.
+///
+/// Three nodes take turns: the current point, the start of the last accepted step (for the
+/// dense output) and the one the next step is written into. A step is accepted by turning
+/// the indices, so no state is copied (moving the 14-state's y and f between fields cost
+/// ≈ 150 instructions per step).
 #[derive(Debug, Clone)]
 pub(crate) struct FixedStep<const N: usize> {
     h: f64,
     t_grid0: f64,
     n: u64,
-    t: f64,
-    y: Vector<N>,
-    /// f(t, y), the first stage of the next step.
-    f: Vector<N>,
+    nodes: [Node<N>; 3],
+    /// `nodes[current]`: the current point.
+    current: usize,
+    /// `nodes[previous]`: the start of the last accepted step, if `has_last`.
+    previous: usize,
     ready: bool,
-    /// The last accepted step, if `has_last` (a plain field written in place: an
-    /// `Option` of the whole step would be rebuilt and copied, ≈ 460 bytes, every step).
-    last: HermiteStep<N>,
     has_last: bool,
     stats: Stats,
 }
@@ -82,18 +85,10 @@ impl<const N: usize> FixedStep<N> {
             h,
             t_grid0: 0.0,
             n: 0,
-            t: 0.0,
-            y: Vector::zeros(),
-            f: Vector::zeros(),
+            nodes: [Node::zeros(); 3],
+            current: 0,
+            previous: 1,
             ready: false,
-            last: HermiteStep {
-                t0: 0.0,
-                t1: 0.0,
-                y0: Vector::zeros(),
-                y1: Vector::zeros(),
-                f0: Vector::zeros(),
-                f1: Vector::zeros(),
-            },
             has_last: false,
             stats: Stats::default(),
         })
@@ -114,9 +109,11 @@ impl<const N: usize> FixedStep<N> {
         let f0 = initial_derivative(sys, t0, y0, &mut self.stats)?;
         self.t_grid0 = t0;
         self.n = 0;
-        self.t = t0;
-        self.y = *y0;
-        self.f = f0;
+        self.nodes[self.current] = Node {
+            t: t0,
+            y: *y0,
+            f: f0,
+        };
         self.ready = true;
         Ok(())
     }
@@ -131,7 +128,9 @@ impl<const N: usize> FixedStep<N> {
         if !self.ready {
             return Err(not_ready("step"));
         }
-        check_t_max(self.t, t_max)?;
+        let here = &self.nodes[self.current];
+        let t_old = here.t;
+        check_t_max(t_old, t_max)?;
         // Land on t_max exactly when it is within a step (plus rounding); otherwise on the grid.
         let t_grid = self.t_grid0 + (self.n + 1) as f64 * self.h;
         let (t_new, on_grid) = if t_grid >= t_max - 1e-9 * self.h {
@@ -139,40 +138,36 @@ impl<const N: usize> FixedStep<N> {
         } else {
             (t_grid, true)
         };
-        let h = t_new - self.t;
+        let h = t_new - t_old;
         if h <= 0.0 {
             return Err(GaitError::invalid_argument(
                 "h",
-                format!("step {} is below the resolution of t = {}", self.h, self.t),
+                format!("step {} is below the resolution of t = {t_old}", self.h),
             ));
         }
 
         let mut k = [Vector::<N>::zeros(); S];
-        k[0] = self.f;
+        k[0] = here.f;
         for i in 1..S {
-            tab.eval_stage(i, sys, self.t, &self.y, h, &mut k)?;
+            tab.eval_stage(i, sys, t_old, &here.y, h, &mut k)?;
         }
         self.stats.n_rhs += (S - 1) as u64;
-        let y_new = weighted_sum(&self.y, h, &tab.b, &k);
-        if !all_finite(&y_new) {
+        let y_new = weighted_sum(&here.y, h, &tab.b, &k);
+        let next = 3 - self.current - self.previous;
+        let new = &mut self.nodes[next];
+        (new.t, new.y) = (t_new, y_new);
+        if !all_finite(&new.y) {
             self.stats.n_rejected += 1;
-            return Ok(StepOutcome::NonFinite { t: self.t, h });
+            return Ok(StepOutcome::NonFinite { t: t_old, h });
         }
-        let mut f_new = Vector::zeros();
-        sys.rhs(t_new, &y_new, &mut f_new)?;
+        sys.rhs(t_new, &new.y, &mut new.f)?;
         self.stats.n_rhs += 1;
-        if !all_finite(&f_new) {
+        if !all_finite(&new.f) {
             self.stats.n_rejected += 1;
-            return Ok(StepOutcome::NonFinite { t: self.t, h });
+            return Ok(StepOutcome::NonFinite { t: t_old, h });
         }
 
-        let t_old = self.t;
-        let last = &mut self.last;
-        (last.t0, last.t1) = (t_old, t_new);
-        last.y0 = self.y;
-        last.y1 = y_new;
-        last.f0 = self.f;
-        last.f1 = f_new;
+        (self.previous, self.current) = (self.current, next);
         self.has_last = true;
         if on_grid {
             self.n += 1;
@@ -181,19 +176,16 @@ impl<const N: usize> FixedStep<N> {
             self.t_grid0 = t_new;
             self.n = 0;
         }
-        self.t = t_new;
-        self.y = y_new;
-        self.f = f_new;
         self.stats.n_accepted += 1;
         Ok(StepOutcome::Accepted { t_old, t_new })
     }
 
     pub(crate) fn t(&self) -> f64 {
-        self.t
+        self.nodes[self.current].t
     }
 
     pub(crate) fn y(&self) -> &Vector<N> {
-        &self.y
+        &self.nodes[self.current].y
     }
 
     pub(crate) fn stats(&self) -> Stats {
@@ -201,23 +193,24 @@ impl<const N: usize> FixedStep<N> {
     }
 
     pub(crate) fn last_step(&self) -> Option<(f64, f64)> {
-        self.has_last.then_some((self.last.t0, self.last.t1))
+        self.has_last
+            .then(|| (self.nodes[self.previous].t, self.nodes[self.current].t))
     }
 
     pub(crate) fn interpolate(&self, t: f64) -> Result<Vector<N>> {
         if !self.has_last {
             return Err(not_ready("interpolate"));
         }
-        let s = &self.last;
+        let (a, b) = (&self.nodes[self.previous], &self.nodes[self.current]);
         // The ends first: the event checks ask for them at every step.
-        if t == s.t1 {
-            return Ok(s.y1);
+        if t == b.t {
+            return Ok(b.y);
         }
-        if t == s.t0 {
-            return Ok(s.y0);
+        if t == a.t {
+            return Ok(a.y);
         }
-        check_in_step(t, s.t0, s.t1)?;
-        Ok(s.eval(t))
+        check_in_step(t, a.t, b.t)?;
+        Ok(hermite(a, b, t))
     }
 }
 
@@ -299,17 +292,15 @@ mod tests {
     fn hermite_is_exact_on_cubics() {
         let y = |t: f64| Vector::<1>::new(t * t * t - 2.0 * t);
         let f = |t: f64| Vector::<1>::new(3.0 * t * t - 2.0);
-        let s = HermiteStep {
-            t0: 0.3,
-            t1: 0.8,
-            y0: y(0.3),
-            y1: y(0.8),
-            f0: f(0.3),
-            f1: f(0.8),
+        let node = |t: f64| Node {
+            t,
+            y: y(t),
+            f: f(t),
         };
+        let (a, b) = (node(0.3), node(0.8));
         for i in 0..=10 {
             let t = 0.3 + 0.05 * f64::from(i);
-            assert!((s.eval(t)[0] - y(t)[0]).abs() < 1e-15, "t = {t}");
+            assert!((hermite(&a, &b, t)[0] - y(t)[0]).abs() < 1e-15, "t = {t}");
         }
     }
 

@@ -18,7 +18,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::options::FallCriteria;
-use super::system::{PhaseSystem, State, NY};
+use super::system::{PhaseSystem, State, VerticalReactions, NY};
 use crate::integrate::{Direction, Event, EventFunction};
 use crate::onyshko_winter::chain::Trig;
 use crate::onyshko_winter::{Phase, Point};
@@ -107,45 +107,63 @@ pub struct Watch {
     pub fall: FallCriteria,
 }
 
-impl Watch {
-    /// g for the kinds that need the model's dynamics (θ̈, reactions); `None` for the
-    /// others, which [`Self::geometric_value`] gives from the trigonometry alone.
-    #[inline]
-    fn dynamic_value(&self, t: f64, y: &State, sys: &PhaseSystem<'_>) -> Result<Option<f64>> {
-        Ok(Some(match self.kind {
-            EventKind::LeftToeOff => sys.vertical_reactions(t, y)?.1.unwrap_or(0.0),
-            EventKind::RightReactionNegative => sys.vertical_reactions(t, y)?.0,
-            EventKind::RightHeelOff => {
-                let qdd = sys.accelerations(t, y)?;
-                let qd = sys.velocities(y);
-                let moments = sys.moments(t, y);
-                let model = sys.model;
-                sys.with_trig(y, |trig| {
-                    model.right_foot_moment_about_toe_trig(trig, &qd, &qdd, &moments)
-                })
+/// What the kinds that need the model's dynamics (θ̈) read, found before the trigonometry
+/// is borrowed (θ̈ and the reactions come from the system's cache, which may solve there).
+#[derive(Clone, Copy, Debug)]
+struct Dynamics {
+    /// Vertical floor reactions (N), for LTO and a pulling right pin.
+    reactions: VerticalReactions,
+    /// Net moment on the fixed right foot about the toe (N·m), for RHO.
+    heel_off_moment: f64,
+}
+
+impl Dynamics {
+    /// What `kinds` need at `(t, y)`, each part computed at most once; NaN for the rest.
+    fn of<'k>(
+        kinds: impl Iterator<Item = &'k EventKind>,
+        t: f64,
+        y: &State,
+        sys: &PhaseSystem<'_>,
+    ) -> Result<Self> {
+        let (mut reactions, mut heel_off) = (false, false);
+        for kind in kinds {
+            match kind {
+                EventKind::LeftToeOff | EventKind::RightReactionNegative => reactions = true,
+                EventKind::RightHeelOff => heel_off = true,
+                _ => {}
             }
-            _ => return Ok(None),
-        }))
+        }
+        let mut dynamics = Self {
+            reactions: (f64::NAN, None),
+            heel_off_moment: f64::NAN,
+        };
+        if reactions {
+            dynamics.reactions = sys.vertical_reactions(t, y)?;
+        }
+        if heel_off {
+            let qdd = sys.accelerations(t, y)?;
+            let qd = sys.velocities(y);
+            let moments = sys.moments(t, y);
+            let model = sys.model;
+            dynamics.heel_off_moment = sys.with_trig(y, |trig| {
+                model.right_foot_moment_about_toe_trig(trig, &qd, &qdd, &moments)
+            });
+        }
+        Ok(dynamics)
     }
+}
 
-    /// True for the kinds of [`Self::dynamic_value`].
+impl Watch {
+    /// g at `y`, with `trig` the cosines and sines of θ there and `dynamics` what the
+    /// θ̈-dependent kinds read.
     #[inline]
-    fn is_dynamic(&self) -> bool {
-        matches!(
-            self.kind,
-            EventKind::LeftToeOff | EventKind::RightReactionNegative | EventKind::RightHeelOff
-        )
-    }
-
-    /// g for the kinds that depend on θ only (angles, and heights from the phase's maps),
-    /// with `trig` the cosines and sines of θ at `y`; NaN for the kinds of
-    /// [`Self::dynamic_value`].
-    #[inline]
-    fn geometric_value(&self, y: &State, trig: &Trig, sys: &PhaseSystem<'_>) -> f64 {
+    fn g(&self, y: &State, trig: &Trig, sys: &PhaseSystem<'_>, dynamics: &Dynamics) -> f64 {
         let layout = sys.model.layout(sys.phase);
         let height = |point: Point| layout.height(point).height(trig, sys.s);
         match self.kind {
+            EventKind::LeftToeOff => dynamics.reactions.1.unwrap_or(0.0),
             EventKind::RightFootFlat => y[0] - sys.model.params().beta,
+            EventKind::RightHeelOff => dynamics.heel_off_moment,
             EventKind::LeftHeelStrike => height(Point::LeftHeel),
             EventKind::FallHatTilt => {
                 self.fall.max_hat_tilt - (y[3] - std::f64::consts::FRAC_PI_2).abs()
@@ -156,25 +174,20 @@ impl Watch {
             EventKind::FallLegInverted => trig.sin[1]
                 .min(trig.sin[2])
                 .min(trig.sin[4].min(trig.sin[5])),
+            EventKind::RightReactionNegative => dynamics.reactions.0,
             EventKind::LeftToeBelowFloor => height(Point::LeftToe),
-            EventKind::LeftToeOff | EventKind::RightReactionNegative | EventKind::RightHeelOff => {
-                f64::NAN
-            }
         }
     }
 }
 
 impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
     fn value(&mut self, t: f64, y: &State, sys: &mut PhaseSystem<'a>) -> Result<f64> {
-        if let Some(g) = self.dynamic_value(t, y, sys)? {
-            return Ok(g);
-        }
-        Ok(sys.with_trig(y, |trig| self.geometric_value(y, trig, sys)))
+        let dynamics = Dynamics::of(std::iter::once(&self.kind), t, y, sys)?;
+        Ok(sys.with_trig(y, |trig| self.g(y, trig, sys, &dynamics)))
     }
 
-    /// All of a phase's events at one step end: the dynamic ones first (θ̈ and the
-    /// reactions come from the system's cache), then every geometric one under a single
-    /// look-up of the trigonometry.
+    /// All of a phase's events at one step end: what needs θ̈ first, each part once, then
+    /// every value under a single look-up of the trigonometry.
     fn values(
         events: &mut [Event<Self, NY>],
         t: f64,
@@ -182,23 +195,12 @@ impl<'a> EventFunction<PhaseSystem<'a>, NY> for Watch {
         sys: &mut PhaseSystem<'a>,
         g: &mut [f64],
     ) -> Result<()> {
-        let mut any_geometric = false;
-        for (event, g) in events.iter().zip(g.iter_mut()) {
-            if event.g.is_dynamic() {
-                *g = event.g.dynamic_value(t, y, sys)?.unwrap_or(f64::NAN);
-            } else {
-                any_geometric = true;
+        let dynamics = Dynamics::of(events.iter().map(|e| &e.g.kind), t, y, sys)?;
+        sys.with_trig(y, |trig| {
+            for (event, g) in events.iter().zip(g.iter_mut()) {
+                *g = event.g.g(y, trig, sys, &dynamics);
             }
-        }
-        if any_geometric {
-            sys.with_trig(y, |trig| {
-                for (event, g) in events.iter().zip(g.iter_mut()) {
-                    if !event.g.is_dynamic() {
-                        *g = event.g.geometric_value(y, trig, sys);
-                    }
-                }
-            });
-        }
+        });
         Ok(())
     }
 }

@@ -76,8 +76,6 @@ pub trait MomentFeedback {
 struct Cache {
     accelerations: RefCell<AccelerationsEntry>,
     trig: RefCell<TrigEntry>,
-    /// `(t, y) →` vertical floor reactions (right, left in Phase 1).
-    reactions: RefCell<(bool, f64, State, VerticalReactions)>,
     /// `t → ` the schedule's moments: RK4's two middle stages share a time, and the
     /// schedule does not depend on the state.
     scheduled: RefCell<Option<(f64, Moments)>>,
@@ -92,7 +90,8 @@ struct Cache {
 /// Vertical floor reactions (N): right, and left in Phase 1.
 pub type VerticalReactions = (f64, Option<f64>);
 
-/// `(t, y) → (θ̈, joint moments)`.
+/// `(t, y) → (θ̈, joint moments)`, and the vertical floor reactions there once asked for
+/// (an event function and the peak-GRF observer ask at every step's end).
 #[derive(Default)]
 struct AccelerationsEntry {
     valid: bool,
@@ -100,6 +99,7 @@ struct AccelerationsEntry {
     y: State,
     qdd: Q,
     moments: Moments,
+    reactions: Option<VerticalReactions>,
 }
 
 impl AccelerationsEntry {
@@ -212,26 +212,31 @@ impl<'a> PhaseSystem<'a> {
     }
 
     /// The vertical floor reactions at `(t, y)` (N): `(right, left)`, the left one in
-    /// Phase 1 only ([`OnyshkoWinter::vertical_floor_reactions_trig`]). Cached: an event
-    /// function and the peak-GRF observer ask at the same step end.
+    /// Phase 1 only ([`OnyshkoWinter::vertical_floor_reactions_trig`]). Cached with θ̈
+    /// there: an event function and the peak-GRF observer ask at the same step end.
     #[inline]
     pub fn vertical_reactions(&self, t: f64, y: &State) -> Result<VerticalReactions> {
-        {
-            let (valid, t_last, y_last, r) = &*self.cache.reactions.borrow();
-            if *valid && *t_last == t && crate::math::same_values(y_last, y) {
-                return Ok(*r);
+        let mut qdd = Q::zeros();
+        let cached = {
+            let cache = self.cache.accelerations.borrow();
+            if cache.is_at(t, y) {
+                if let Some(r) = cache.reactions {
+                    return Ok(r);
+                }
+                qdd = cache.qdd;
             }
+            cache.is_at(t, y)
+        };
+        if !cached {
+            self.solve_into(t, y, &mut qdd)?;
         }
         let qd = self.velocities(y);
-        let mut qdd = Q::zeros();
-        self.accelerations_into(t, y, &mut qdd)?;
         let r = self.with_trig(y, |trig| {
             self.model
                 .vertical_floor_reactions_trig(self.phase, trig, &qd, &qdd, self.s)
         });
-        let mut cache = self.cache.reactions.borrow_mut();
-        (cache.0, cache.1, cache.3) = (true, t, r);
-        cache.2 = *y;
+        // The entry is at (t, y) now.
+        self.cache.accelerations.borrow_mut().reactions = Some(r);
         Ok(r)
     }
 
@@ -320,6 +325,13 @@ impl<'a> PhaseSystem<'a> {
                 return Ok(());
             }
         }
+        self.solve_into(t, y, qdd)
+    }
+
+    /// θ̈ at `(t, y)` into `qdd`, solved (with the cached trigonometry if an event function
+    /// just did it here, else both in one call) and cached, without looking in the cache
+    /// first: the right-hand side is only asked at new points.
+    fn solve_into(&self, t: f64, y: &State, qdd: &mut Q) -> Result<()> {
         let qd = self.velocities(y);
         let moments = self.moments_uncached(t, y);
         let solved = {
@@ -354,6 +366,7 @@ impl<'a> PhaseSystem<'a> {
         cache.y = *y;
         cache.qdd = *qdd;
         cache.moments = moments;
+        cache.reactions = None;
         Ok(())
     }
 }
@@ -369,7 +382,9 @@ impl OdeSystem<NY> for PhaseSystem<'_> {
     fn rhs(&mut self, t: f64, y: &State, dydt: &mut State) -> Result<()> {
         self.check_limits(t)?;
         let mut qdd = Q::zeros();
-        self.accelerations_into(t, y, &mut qdd)?;
+        // The integrators ask at new points only: no look-up (the event functions and the
+        // observer look up at the step's end).
+        self.solve_into(t, y, &mut qdd)?;
         // `velocities(y)`, written in place (returning it measured +1.5 M instructions per
         // simulated RK4 step).
         dydt.fixed_rows_mut::<7>(0).copy_from(&y.fixed_rows::<7>(7));
