@@ -588,6 +588,10 @@ impl<const N: usize> Integrator<N> for Dopri5<N> {
         &self.y
     }
 
+    fn derivative(&self) -> &Vector<N> {
+        &self.f
+    }
+
     fn stats(&self) -> Stats {
         self.stats
     }

@@ -129,6 +129,7 @@ where
         ));
     }
     integ.init(sys, t0, y0)?;
+    sys.accepted(t0, integ.y(), integ.derivative());
     for event in events.iter_mut() {
         event.reset();
     }
@@ -163,6 +164,7 @@ where
                 stop: Stop::GaveUp(outcome),
             });
         };
+        sys.accepted(integ.t(), integ.y(), integ.derivative());
         if !events.is_empty() {
             let y_new = integ.interpolate(t_new)?;
             values_at(events, t_new, &y_new, sys, g_new)?;

@@ -188,6 +188,10 @@ impl<const N: usize> FixedStep<N> {
         &self.nodes[self.current].y
     }
 
+    pub(crate) fn derivative(&self) -> &Vector<N> {
+        &self.nodes[self.current].f
+    }
+
     pub(crate) fn stats(&self) -> Stats {
         self.stats
     }
@@ -272,6 +276,10 @@ macro_rules! fixed_step_method {
 
             fn y(&self) -> &$crate::math::Vector<N> {
                 self.core.y()
+            }
+
+            fn derivative(&self) -> &$crate::math::Vector<N> {
+                self.core.derivative()
             }
 
             fn stats(&self) -> $crate::integrate::Stats {

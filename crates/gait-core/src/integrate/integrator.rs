@@ -111,6 +111,10 @@ pub trait Integrator<const N: usize>: DenseOutput<N> {
     /// Current state (size `N`).
     fn y(&self) -> &Vector<N>;
 
+    /// f at the current point, `f(t(), y())`, which every method here keeps as the first
+    /// stage of its next step.
+    fn derivative(&self) -> &Vector<N>;
+
     /// Work counters.
     fn stats(&self) -> Stats;
 
@@ -125,7 +129,8 @@ pub trait Integrator<const N: usize>: DenseOutput<N> {
 /// `true` if every component is finite.
 #[inline]
 pub(crate) fn all_finite<const N: usize>(v: &Vector<N>) -> bool {
-    v.iter().all(|x| x.is_finite())
+    // Without early exit: vector compares instead of a branch per component.
+    v.iter().fold(true, |finite, x| finite & x.is_finite())
 }
 
 /// Checks that `t` lies in `[t0, t1]`, allowing a few ulps.
@@ -147,14 +152,19 @@ pub(crate) fn not_ready(what: &str) -> crate::GaitError {
 }
 
 /// Validates `t_max` against the current time.
+#[inline]
 pub(crate) fn check_t_max(t: f64, t_max: f64) -> Result<()> {
+    #[cold]
+    fn not_after(t: f64, t_max: f64) -> crate::GaitError {
+        crate::GaitError::invalid_argument(
+            "t_max",
+            format!("must be after the current time {t} (integration runs forward), got {t_max}"),
+        )
+    }
     if t_max > t {
         Ok(())
     } else {
-        Err(crate::GaitError::invalid_argument(
-            "t_max",
-            format!("must be after the current time {t} (integration runs forward), got {t_max}"),
-        ))
+        Err(not_after(t, t_max))
     }
 }
 

@@ -41,6 +41,14 @@ pub trait OdeSystem<const N: usize> {
         let _ = t;
         f64::INFINITY
     }
+
+    /// Told by [`integrate_to`](super::integrate_to) after every accepted step, before the
+    /// event functions are evaluated at its end: `dydt` is f(t, y) there, as the integrator
+    /// computed it. A system may keep what its event functions will ask at that point (the
+    /// 7-segment model keeps θ̈ rather than caching every stage's); the default does nothing.
+    fn accepted(&mut self, t: f64, y: &Vector<N>, dydt: &Vector<N>) {
+        let _ = (t, y, dydt);
+    }
 }
 
 impl<F, const N: usize> OdeSystem<N> for F

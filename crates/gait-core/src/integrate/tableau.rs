@@ -40,18 +40,19 @@ impl<const S: usize> ExplicitTableau<S> {
         h: f64,
         k: &mut [Vector<N>; S],
     ) -> Result<()> {
-        let y_i = weighted_sum(y, h, &self.a[i], k);
+        // a_ij = 0 for j ≥ i: only the stages already known.
+        let y_i = weighted_sum(y, h, &self.a[i][..i], &k[..i]);
         sys.rhs(t + self.c[i] * h, &y_i, &mut k[i])
     }
 }
 
 /// `y + h Σ_j w_j k_j`, skipping zero weights.
 #[inline]
-pub(crate) fn weighted_sum<const N: usize, const S: usize>(
+pub(crate) fn weighted_sum<const N: usize>(
     y: &Vector<N>,
     h: f64,
-    w: &[f64; S],
-    k: &[Vector<N>; S],
+    w: &[f64],
+    k: &[Vector<N>],
 ) -> Vector<N> {
     let mut out = *y;
     for (w_j, k_j) in w.iter().zip(k) {

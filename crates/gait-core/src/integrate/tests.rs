@@ -395,6 +395,61 @@ fn many_events_in_one_step_are_all_reported_in_order() {
     }
 }
 
+/// The oscillator, recording what `integrate_to` tells it after each accepted step.
+#[derive(Default)]
+struct Told {
+    accepted: Vec<(f64, Vector<2>, Vector<2>)>,
+}
+
+impl OdeSystem<2> for Told {
+    fn rhs(&mut self, t: f64, y: &Vector<2>, dydt: &mut Vector<2>) -> Result<()> {
+        Oscillator.rhs(t, y, dydt)
+    }
+
+    fn accepted(&mut self, t: f64, y: &Vector<2>, dydt: &Vector<2>) {
+        self.accepted.push((t, *y, *dydt));
+    }
+}
+
+/// `OdeSystem::accepted` hears of the start and of every accepted step's end, in order, with
+/// the integrator's state there and f at it (`Integrator::derivative`, the next step's first
+/// stage): bitwise f(t, y), for each method.
+#[test]
+fn accepted_hears_every_step_end_with_its_derivative() {
+    fn check<I: Integrator<2>>(mut integ: I) {
+        let mut sys = Told::default();
+        let mut ends = vec![0.0];
+        integrate_to(
+            &mut integ,
+            &mut sys,
+            0.0,
+            &Vector::<2>::new(1.0, 0.0),
+            1.0,
+            &mut [] as &mut [Event<NoEvent, 2>],
+            &RootOptions::default(),
+            |p| {
+                if let Progress::Step { t_new, .. } = p {
+                    ends.push(t_new);
+                }
+            },
+        )
+        .unwrap();
+        assert!(ends.len() > 5);
+        let told: Vec<f64> = sys.accepted.iter().map(|a| a.0).collect();
+        assert_eq!(told, ends);
+        assert_eq!(sys.accepted.last().unwrap().1, *integ.y());
+        for (t, y, dydt) in &sys.accepted {
+            let mut f = Vector::<2>::zeros();
+            Oscillator.rhs(*t, y, &mut f).unwrap();
+            assert_eq!(*dydt, f, "t = {t}");
+        }
+        assert_eq!(*integ.derivative(), sys.accepted.last().unwrap().2);
+    }
+    check(Euler::new(0.1).unwrap());
+    check(Rk4::new(0.1).unwrap());
+    check(tight());
+}
+
 /// y = v t − g t²/2 returns to 0 at 2v/g. The solution is a quadratic, which DOPRI5 (order 5,
 /// dense order 4) and RK4 + Hermite (cubic) reproduce to round-off, so only the root finder's
 /// 1e-12 bracket remains. The throw starts at g = 0 exactly: that must not count as an event.

@@ -328,18 +328,29 @@ impl<'a> PhaseSystem<'a> {
         self.solve_into(t, y, qdd)
     }
 
-    /// θ̈ at `(t, y)` into `qdd`, solved (with the cached trigonometry if an event function
-    /// just did it here, else both in one call) and cached, without looking in the cache
-    /// first: the right-hand side is only asked at new points.
+    /// θ̈ at `(t, y)` into `qdd`, solved and cached (an event function asked where the
+    /// integrator did not: inside a step, while a crossing is located).
     fn solve_into(&self, t: f64, y: &State, qdd: &mut Q) -> Result<()> {
+        let mut moments = Moments::zeros();
+        self.solve(t, y, qdd, &mut moments)?;
+        self.remember(t, y, qdd, &moments);
+        Ok(())
+    }
+
+    /// θ̈ at `(t, y)` into `qdd` and the joint moments used into `moments`, solved with the
+    /// cached trigonometry if an event function just did it here, else both in one call
+    /// (which leaves the trigonometry of `y` in the cache). Not cached: the integrators
+    /// ask at new points only, and [`OdeSystem::accepted`] hands over a step's end.
+    #[inline]
+    fn solve(&self, t: f64, y: &State, qdd: &mut Q, moments: &mut Moments) -> Result<()> {
         let qd = self.velocities(y);
-        let moments = self.moments_uncached(t, y);
+        *moments = self.moments_uncached(t, y);
         let solved = {
             // The borrow ends with this block; the model does not look at the cache.
             let mut cache = self.cache.trig.borrow_mut();
             if cache.is_at(y) {
                 self.model
-                    .accelerations_trig(self.phase, &cache.trig, &qd, &moments, self.s)
+                    .accelerations_trig(self.phase, &cache.trig, &qd, moments, self.s)
             } else {
                 let cache = &mut *cache;
                 cache.q = y.fixed_rows::<7>(0).into_owned();
@@ -348,7 +359,7 @@ impl<'a> PhaseSystem<'a> {
                     self.phase,
                     &cache.q,
                     &qd,
-                    &moments,
+                    moments,
                     self.s,
                     &mut cache.trig,
                 )
@@ -360,14 +371,19 @@ impl<'a> PhaseSystem<'a> {
             }
             other => other,
         })?;
+        Ok(())
+    }
+
+    /// Keep `(t, y) → (θ̈, moments)` for the event functions and the observer.
+    #[inline]
+    fn remember(&self, t: f64, y: &State, qdd: &Q, moments: &Moments) {
         let mut cache = self.cache.accelerations.borrow_mut();
         cache.valid = true;
         cache.t = t;
         cache.y = *y;
         cache.qdd = *qdd;
-        cache.moments = moments;
+        cache.moments = *moments;
         cache.reactions = None;
-        Ok(())
     }
 }
 
@@ -382,9 +398,10 @@ impl OdeSystem<NY> for PhaseSystem<'_> {
     fn rhs(&mut self, t: f64, y: &State, dydt: &mut State) -> Result<()> {
         self.check_limits(t)?;
         let mut qdd = Q::zeros();
-        // The integrators ask at new points only: no look-up (the event functions and the
-        // observer look up at the step's end).
-        self.solve_into(t, y, &mut qdd)?;
+        let mut moments = Moments::zeros();
+        // The integrators ask at new points only: no look-up, and nothing cached (the step's
+        // end comes through `accepted`).
+        self.solve(t, y, &mut qdd, &mut moments)?;
         // `velocities(y)`, written in place (returning it measured +1.5 M instructions per
         // simulated RK4 step).
         dydt.fixed_rows_mut::<7>(0).copy_from(&y.fixed_rows::<7>(7));
@@ -393,5 +410,14 @@ impl OdeSystem<NY> for PhaseSystem<'_> {
         }
         dydt.fixed_rows_mut::<7>(7).copy_from(&qdd);
         Ok(())
+    }
+
+    /// Keeps θ̈ at the step's end (the lower half of `dydt`) with the moments there, for the
+    /// event functions and the observer. The moments are the schedule's at `t`, which the
+    /// integrator's last stage (at the step's end) has just looked up.
+    fn accepted(&mut self, t: f64, y: &State, dydt: &State) {
+        let qdd: Q = dydt.fixed_rows::<7>(7).into_owned();
+        let moments = self.moments_uncached(t, y);
+        self.remember(t, y, &qdd, &moments);
     }
 }
