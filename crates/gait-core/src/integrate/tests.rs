@@ -395,6 +395,37 @@ fn many_events_in_one_step_are_all_reported_in_order() {
     }
 }
 
+/// `sys` integrated from `(0, y0)` to `t_end` without events: the end of every step, and
+/// where it finished.
+fn step_ends<I, S, const N: usize>(
+    integ: &mut I,
+    sys: &mut S,
+    y0: &Vector<N>,
+    t_end: f64,
+) -> (Vec<f64>, Finish<N>)
+where
+    I: Integrator<N>,
+    S: OdeSystem<N>,
+{
+    let mut ends = Vec::new();
+    let end = integrate_to(
+        integ,
+        sys,
+        0.0,
+        y0,
+        t_end,
+        &mut [] as &mut [Event<NoEvent, N>],
+        &RootOptions::default(),
+        |p| {
+            if let Progress::Step { t_new, .. } = p {
+                ends.push(t_new);
+            }
+        },
+    )
+    .unwrap();
+    (ends, end)
+}
+
 /// The oscillator, recording what `integrate_to` tells it after each accepted step.
 #[derive(Default)]
 struct Told {
@@ -418,22 +449,8 @@ impl OdeSystem<2> for Told {
 fn accepted_hears_every_step_end_with_its_derivative() {
     fn check<I: Integrator<2>>(mut integ: I) {
         let mut sys = Told::default();
-        let mut ends = vec![0.0];
-        integrate_to(
-            &mut integ,
-            &mut sys,
-            0.0,
-            &Vector::<2>::new(1.0, 0.0),
-            1.0,
-            &mut [] as &mut [Event<NoEvent, 2>],
-            &RootOptions::default(),
-            |p| {
-                if let Progress::Step { t_new, .. } = p {
-                    ends.push(t_new);
-                }
-            },
-        )
-        .unwrap();
+        let (mut ends, _) = step_ends(&mut integ, &mut sys, &Vector::<2>::new(1.0, 0.0), 1.0);
+        ends.insert(0, 0.0);
         assert!(ends.len() > 5);
         let told: Vec<f64> = sys.accepted.iter().map(|a| a.0).collect();
         assert_eq!(told, ends);
@@ -1083,22 +1100,7 @@ impl OdeSystem<1> for TruncatedCubics {
 
 /// The step ends and the final error of one run to t = 2.
 fn truncated_cubics_run<I: Integrator<1>>(integ: &mut I) -> (Vec<f64>, f64) {
-    let mut ends = Vec::new();
-    let end = integrate_to(
-        integ,
-        &mut TruncatedCubics,
-        0.0,
-        &Vector::<1>::zeros(),
-        2.0,
-        &mut [] as &mut [Event<NoEvent, 1>],
-        &RootOptions::default(),
-        |p| {
-            if let Progress::Step { t_new, .. } = p {
-                ends.push(t_new);
-            }
-        },
-    )
-    .unwrap();
+    let (ends, end) = step_ends(integ, &mut TruncatedCubics, &Vector::<1>::zeros(), 2.0);
     let exact: f64 = KNOTS.iter().map(|&k| (2.0 - k).powi(4) / 4.0).sum();
     (ends, (end.y[0] - exact).abs())
 }
