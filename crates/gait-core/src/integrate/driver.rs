@@ -166,8 +166,8 @@ where
         };
         sys.accepted(integ.t(), integ.y(), integ.derivative());
         if !events.is_empty() {
-            let y_new = integ.interpolate(t_new)?;
-            values_at(events, t_new, &y_new, sys, g_new)?;
+            // The step's end is the integrator's state (`t_new == integ.t()`).
+            values_at(events, t_new, integ.y(), sys, g_new)?;
             // Every hit is strictly after `t_from` (the root finder stays inside the
             // bracket), so this loop ends.
             let mut t_from = t_old;
