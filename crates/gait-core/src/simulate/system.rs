@@ -171,21 +171,29 @@ impl<'a> PhaseSystem<'a> {
         self.cache.stop.set(true);
     }
 
+    #[inline]
     fn check_limits(&self, t: f64) -> Result<()> {
+        let n = self.cache.evaluations.get().wrapping_add(1);
+        self.cache.evaluations.set(n);
+        if self.cache.stop.get() || n.is_multiple_of(64) {
+            return self.check_limits_now(t);
+        }
+        Ok(())
+    }
+
+    /// The stop request and, every 64th evaluation, the wall-clock deadline.
+    #[cold]
+    fn check_limits_now(&self, t: f64) -> Result<()> {
         if self.cache.stop.get() {
             return Err(GaitError::Aborted {
                 reason: format!("stop requested at t = {t} s"),
             });
         }
-        let n = self.cache.evaluations.get().wrapping_add(1);
-        self.cache.evaluations.set(n);
-        if n.is_multiple_of(64) {
-            if let Some((deadline, budget)) = self.cache.deadline.get() {
-                if std::time::Instant::now() > deadline {
-                    return Err(GaitError::Aborted {
-                        reason: format!("wall-clock budget of {budget} s exceeded at t = {t} s"),
-                    });
-                }
+        if let Some((deadline, budget)) = self.cache.deadline.get() {
+            if std::time::Instant::now() > deadline {
+                return Err(GaitError::Aborted {
+                    reason: format!("wall-clock budget of {budget} s exceeded at t = {t} s"),
+                });
             }
         }
         Ok(())
