@@ -125,14 +125,12 @@ impl Dynamics {
         y: &State,
         sys: &PhaseSystem<'_>,
     ) -> Result<Self> {
-        let (mut reactions, mut heel_off) = (false, false);
-        for kind in kinds {
-            match kind {
-                EventKind::LeftToeOff | EventKind::RightReactionNegative => reactions = true,
-                EventKind::RightHeelOff => heel_off = true,
-                _ => {}
-            }
-        }
+        // Which kinds are present, as one bit each (a branch-free pass).
+        const { assert!((EventKind::LeftToeBelowFloor as u32) < u32::BITS) };
+        let present = kinds.fold(0u32, |bits, &kind| bits | 1 << kind as u32);
+        let has = |kind: EventKind| present & (1 << kind as u32) != 0;
+        let reactions = has(EventKind::LeftToeOff) || has(EventKind::RightReactionNegative);
+        let heel_off = has(EventKind::RightHeelOff);
         let mut dynamics = Self {
             reactions: (f64::NAN, None),
             heel_off_moment: f64::NAN,
@@ -156,7 +154,7 @@ impl Dynamics {
 impl Watch {
     /// g at `y`, with `trig` the cosines and sines of θ there and `dynamics` what the
     /// θ̈-dependent kinds read.
-    #[inline]
+    #[inline(always)]
     fn g(&self, y: &State, trig: &Trig, sys: &PhaseSystem<'_>, dynamics: &Dynamics) -> f64 {
         let layout = sys.model.layout(sys.phase);
         let height = |point: Point| layout.height(point).height(trig, sys.s);
