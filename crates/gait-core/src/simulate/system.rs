@@ -268,7 +268,7 @@ impl<'a> PhaseSystem<'a> {
         self.moments_uncached(t, y)
     }
 
-    #[inline]
+    #[inline(always)]
     fn moments_uncached(&self, t: f64, y: &State) -> Moments {
         let scheduled = {
             let mut cache = self.cache.scheduled.borrow_mut();
