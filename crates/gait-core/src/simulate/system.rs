@@ -35,8 +35,10 @@ pub fn join(q: &Q, qd: &Q) -> State {
 
 /// One phase: `y' = [θ̇, θ̈(θ, θ̇, M(t))]`; in Phase 3 θ̇1 is held at zero.
 ///
-/// It remembers the last `(t, y) → θ̈` so that event functions evaluated at a step's end
-/// (where DOPRI5 has just evaluated its FSAL stage) do not solve the same system again.
+/// It keeps θ̈ at each step's end, handed over by the driver ([`OdeSystem::accepted`], the
+/// integrator's last stage there), so that the event functions and the observer evaluated
+/// at that point do not solve the same system again; an event function asking elsewhere
+/// (while a crossing is located) solves and is remembered the same way.
 #[derive(Clone)]
 pub struct PhaseSystem<'a> {
     /// The model.
