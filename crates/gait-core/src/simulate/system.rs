@@ -229,13 +229,14 @@ impl<'a> PhaseSystem<'a> {
         let mut qdd = Q::zeros();
         let cached = {
             let cache = self.cache.accelerations.borrow();
-            if cache.is_at(t, y) {
+            let at = cache.is_at(t, y);
+            if at {
                 if let Some(r) = cache.reactions {
                     return Ok(r);
                 }
                 qdd = cache.qdd;
             }
-            cache.is_at(t, y)
+            at
         };
         if !cached {
             self.solve_into(t, y, &mut qdd)?;
