@@ -33,6 +33,11 @@ pub const N_SEG: usize = 7;
 /// vector registers.
 pub const TRIG_LANES: usize = 8;
 
+/// Largest angle difference (rad) over which [`Trig::rotated`] carries an anchor's
+/// trigonometry: 1/64, where four terms of each series reach full precision, and RK4 at
+/// h = 1e-4 moves the anchor every ten to twenty steps.
+pub const ROTATION_REACH: f64 = 1.0 / 64.0;
+
 /// Cosines and sines of the seven segment angles: the only trigonometry an evaluation does.
 /// Index 7 is padding (cos 1, sin 0), so that whole-row products need no copy.
 #[derive(Clone, Copy, Debug)]
@@ -85,6 +90,48 @@ impl Trig {
         Self { cos, sin }
     }
 
+    /// The trigonometry of `theta` from that of a nearby `anchor` (at `anchor_theta`, lane 7
+    /// zero) by the angle-sum identities, `cos(a + δ) = cos a + (cos a·(cos δ − 1) − sin a
+    /// ·sin δ)` and likewise for the sine, with the Taylor series of `sin δ` and `cos δ − 1`
+    /// for the differences `δ = θ − θ_anchor`; `None` if some `|δ| > ROTATION_REACH` (or is
+    /// NaN). `FUSED` as in [`crate::math::madd`].
+    ///
+    /// Within [`ROTATION_REACH`] = 1/64 rad the first omitted terms, δ⁹/9! and δ⁸/8!, are
+    /// below 1e-19, and the result is within half an ulp (plus the anchor's own error) of
+    /// the true value: the sum of a value and a small correction. Eight lanes without a
+    /// branch, about a third of the instructions of [`crate::math::sin_cos_array_with`]'s
+    /// reduction and kernels, and a shorter chain of dependent operations.
+    #[inline(always)]
+    #[doc(hidden)]
+    pub fn rotated<const FUSED: bool>(
+        anchor: &Self,
+        anchor_theta: &[f64; TRIG_LANES],
+        theta: &crate::math::Vector<N_SEG>,
+    ) -> Option<Self> {
+        use crate::math::madd;
+        let lanes: [f64; TRIG_LANES] =
+            std::array::from_fn(|j| if j < N_SEG { theta[j] } else { 0.0 });
+        let delta: [f64; TRIG_LANES] = std::array::from_fn(|j| lanes[j] - anchor_theta[j]);
+        let near = delta
+            .iter()
+            .fold(true, |near, d| near & (d.abs() <= ROTATION_REACH));
+        if !near {
+            return None;
+        }
+        let mut out = Self::PADDING;
+        for (j, &d) in delta.iter().enumerate() {
+            let z = d * d;
+            // sin δ = δ − δ³/6 + δ⁵/120 − δ⁷/5040; cos δ − 1 = −δ²/2 + δ⁴/24 − δ⁶/720.
+            let sin_p = madd::<FUSED>(z, madd::<FUSED>(z, -1.0 / 5040.0, 1.0 / 120.0), -1.0 / 6.0);
+            let sin_d = madd::<FUSED>(d * z, sin_p, d);
+            let cos_m1 = z * madd::<FUSED>(z, madd::<FUSED>(z, -1.0 / 720.0, 1.0 / 24.0), -0.5);
+            let (c, s) = (anchor.cos[j], anchor.sin[j]);
+            out.cos[j] = c + madd::<FUSED>(c, cos_m1, -(s * sin_d));
+            out.sin[j] = s + madd::<FUSED>(s, cos_m1, c * sin_d);
+        }
+        Some(out)
+    }
+
     /// `w ⊙ e^{iθ_j}`.
     #[inline]
     pub fn rotate(&self, j: usize, w: Vec2) -> Vec2 {
@@ -97,6 +144,41 @@ impl Trig {
     pub fn diff(&self, j: usize, k: usize) -> (f64, f64) {
         let (cj, sj, ck, sk) = (self.cos[j], self.sin[j], self.cos[k], self.sin[k]);
         (cj * ck + sj * sk, sj * ck - cj * sk)
+    }
+}
+
+/// The last trigonometry computed in full, from which nearby angles' is carried
+/// ([`Trig::rotated`]). Starts empty (NaN angles: nothing is near it).
+#[derive(Clone, Copy, Debug)]
+pub struct TrigAnchor {
+    /// The angles (lane 7 zero).
+    pub theta: [f64; TRIG_LANES],
+    /// Their trigonometry.
+    pub trig: Trig,
+}
+
+impl Default for TrigAnchor {
+    fn default() -> Self {
+        Self {
+            theta: [f64::NAN; TRIG_LANES],
+            trig: Trig::PADDING,
+        }
+    }
+}
+
+impl TrigAnchor {
+    /// The trigonometry of `theta`: carried from the anchor if it is near, else computed in
+    /// full, and the anchor moved there.
+    #[inline(always)]
+    #[doc(hidden)]
+    pub fn trig_of<const FUSED: bool>(&mut self, theta: &crate::math::Vector<N_SEG>) -> Trig {
+        if let Some(trig) = Trig::rotated::<FUSED>(&self.trig, &self.theta, theta) {
+            return trig;
+        }
+        let trig = Trig::new_portable::<FUSED>(theta);
+        self.theta = std::array::from_fn(|j| if j < N_SEG { theta[j] } else { 0.0 });
+        self.trig = trig;
+        trig
     }
 }
 
@@ -320,5 +402,81 @@ impl ChainCoefficients {
     /// True when every `|s_jk|` is below `tol` (the paper's `a_ij = c_ij cos(θ_i − θ_j)`).
     pub fn is_cosine_only(&self, tol: f64) -> bool {
         self.s.iter().all(|v| v.abs() <= tol)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vector;
+    use crate::onyshko_winter::fixtures::SplitMix;
+
+    /// Worst |carried − libm| over `n` random anchors in [−50, 50] rad, each carried by
+    /// random differences up to the reach (and exactly at it), in both arithmetic variants.
+    fn worst_carried_error<const FUSED: bool>(n: usize) -> f64 {
+        let mut rng = SplitMix(3);
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            let theta_a = Vector::<N_SEG>::from_fn(|_, _| rng.uniform(-50.0, 50.0));
+            let mut anchor = TrigAnchor::default();
+            let exact = anchor.trig_of::<FUSED>(&theta_a);
+            // At the reach, less what rounding θ_a + δ − θ_a may add (≤ an ulp of 50).
+            let edge = if i % 2 == 0 { 1.0 } else { -1.0 } * (ROTATION_REACH - 1e-14);
+            for k in 0..4 {
+                let theta = theta_a.map(|t| {
+                    t + if k == 0 {
+                        edge
+                    } else {
+                        rng.uniform(-ROTATION_REACH, ROTATION_REACH)
+                    }
+                });
+                let carried = Trig::rotated::<FUSED>(&anchor.trig, &anchor.theta, &theta)
+                    .expect("within reach");
+                for j in 0..N_SEG {
+                    let (s0, c0) = theta[j].sin_cos();
+                    worst = worst
+                        .max((carried.sin[j] - s0).abs())
+                        .max((carried.cos[j] - c0).abs());
+                }
+                assert_eq!((carried.cos[7], carried.sin[7]), (1.0, 0.0), "padding");
+            }
+            assert_eq!(
+                exact.cos, anchor.trig.cos,
+                "the anchor keeps what it computed"
+            );
+        }
+        worst
+    }
+
+    /// Carried trigonometry stays within 3.4e-16 of libm (the full kernel's bound, 2.3e-16,
+    /// for the anchor, plus the final rounding of the angle-sum: half an ulp of 1, 1.1e-16;
+    /// the truncated series terms, δ⁹/9! and δ⁸/8! at δ = 1/64, are below 1e-19), for both
+    /// the portable and the fused arithmetic, 2·10⁴ anchors × 4 angles × 7 lanes each.
+    #[test]
+    fn carried_trigonometry_matches_libm() {
+        let portable = worst_carried_error::<false>(20_000);
+        let fused = worst_carried_error::<true>(20_000);
+        assert!(portable <= 3.4e-16, "portable {portable:e}");
+        assert!(fused <= 3.4e-16, "fused {fused:e}");
+        eprintln!("carried trig: worst portable {portable:e}, fused {fused:e}");
+    }
+
+    /// Angles beyond the reach, or NaN, are not carried; the anchor then moves to them.
+    #[test]
+    fn far_or_nan_angles_are_computed_in_full() {
+        let theta_a = Vector::<N_SEG>::from_fn(|j, _| 0.3 * j as f64);
+        let mut anchor = TrigAnchor::default();
+        assert!(Trig::rotated::<false>(&anchor.trig, &anchor.theta, &theta_a).is_none());
+        anchor.trig_of::<false>(&theta_a);
+        let mut far = theta_a;
+        far[6] += 1.01 * ROTATION_REACH;
+        assert!(Trig::rotated::<false>(&anchor.trig, &anchor.theta, &far).is_none());
+        let mut nan = theta_a;
+        nan[2] = f64::NAN;
+        assert!(Trig::rotated::<false>(&anchor.trig, &anchor.theta, &nan).is_none());
+        let full = anchor.trig_of::<false>(&far);
+        assert_eq!(anchor.theta[6], far[6], "moved");
+        assert_eq!(full.cos, Trig::new_portable::<false>(&far).cos);
+        assert!(anchor.trig_of::<false>(&nan).cos[2].is_nan());
     }
 }

@@ -11,7 +11,7 @@
 
 use nalgebra::Cholesky;
 
-use super::chain::{HeightMap, PointMap, Trig, N_SEG};
+use super::chain::{HeightMap, PointMap, Trig, TrigAnchor, N_SEG};
 use super::fast::{
     add_hip_spring, cholesky_solve_block, solve_arrow, solve_spd3, solve_spd4, FastCoefficients,
     LANES,
@@ -380,7 +380,17 @@ impl OnyshkoWinter {
     }
 
     /// [`Self::accelerations`], also writing the trigonometry of θ into `trig` (the
-    /// simulator keeps it for the event functions at the same state).
+    /// simulator keeps it for the event functions at the same state), carried from
+    /// `anchor` when θ is near it ([`TrigAnchor::trig_of`]; a fresh `TrigAnchor` gives the
+    /// full computation, and the anchor then holds it).
+    ///
+    /// The simulator's evaluations follow the state in small steps (RK4 at h = 1e-4 moves
+    /// an angle ≈ 1e-3 rad per step), so most of them carry the last full computation by
+    /// the angle-sum identities instead of reducing and evaluating seven sines and cosines:
+    /// −1.7 M instructions and ≈ −5 % time on a simulated RK4 step. Carried values stay
+    /// within 3.4e-16 of libm (tested; 2.2e-16 measured, as for the full kernel), but they
+    /// are not bitwise those of the full kernel, so an evaluation's last bits depend on
+    /// where the anchor was.
     ///
     /// On an x86-64 CPU with AVX2 and FMA (checked at run time) the trigonometry and the
     /// solve run as one function compiled for them: wider vectors, three-operand
@@ -390,6 +400,7 @@ impl OnyshkoWinter {
     /// rounding, not bitwise (tested: 1e-12 of the largest component). The assembly is not
     /// fused: its multiply-adds sit on the accumulation chains, and fusing them measured
     /// ≈ 4 ns slower per evaluation.
+    #[allow(clippy::too_many_arguments)] // the inputs of an evaluation plus its two outputs
     pub fn accelerations_and_trig(
         &self,
         phase: Phase,
@@ -398,15 +409,16 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
         trig: &mut Trig,
+        anchor: &mut TrigAnchor,
     ) -> Result<Q> {
         #[cfg(target_arch = "x86_64")]
         if crate::math::has_avx2_fma() {
             // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
             let solved =
-                unsafe { self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig) };
+                unsafe { self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig, anchor) };
             return Self::solved(phase, solved);
         }
-        *trig = Trig::new_portable::<false>(q);
+        *trig = anchor.trig_of::<false>(q);
         Self::solved(
             phase,
             self.accelerations_portable(phase, trig, qd, moments, s),
@@ -464,7 +476,7 @@ impl OnyshkoWinter {
         self.accelerations_portable(phase, trig, qd, moments, s)
     }
 
-    /// [`Trig::new_portable`] then [`Self::accelerations_portable`], compiled for AVX2 and
+    /// [`TrigAnchor::trig_of`] then [`Self::accelerations_portable`], compiled for AVX2 and
     /// FMA as one function, fused.
     ///
     /// # Safety
@@ -481,8 +493,9 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
         trig: &mut Trig,
+        anchor: &mut TrigAnchor,
     ) -> Option<Q> {
-        *trig = Trig::new_portable::<true>(q);
+        *trig = anchor.trig_of::<true>(q);
         self.accelerations_portable(phase, trig, qd, moments, s)
     }
 

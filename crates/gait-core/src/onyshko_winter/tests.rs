@@ -1,7 +1,7 @@
 //! Independent witnesses for every equation of the 7-segment model.
 #![allow(clippy::field_reassign_with_default, clippy::needless_range_loop)]
 
-use super::chain::{Trig, N_SEG};
+use super::chain::{Trig, TrigAnchor, N_SEG, ROTATION_REACH};
 use super::fixtures::{double_support_s, walking_posture, SplitMix};
 use super::model::{cross, Moments, OnyshkoWinter, Q};
 use super::params::Params;
@@ -409,10 +409,13 @@ fn fast_path_matches_nalgebra_reference() {
 
 /// The AVX2 + FMA build of the hot path agrees with the portable one to rounding, at 4 000
 /// random states in every phase: fusing the trigonometry's multiply-adds rounds once
-/// instead of twice, so each sine and cosine may move by an ulp (≤ 2.3e-16, as both are within 1.2e-16 of libm),
-/// and θ̈ by the conditioning of `[a_ij]` times that (≤ 1e-12 of its largest component, the
-/// bound of the tree-against-dense test). The fused trigonometry-and-θ̈ call gives bitwise
-/// what the separate fused calls give. Skipped (passes trivially, with a note) on a CPU
+/// instead of twice, so each sine and cosine may move by an ulp (≤ 2.3e-16, as both are
+/// within 1.2e-16 of libm), and θ̈ by the conditioning of `[a_ij]` times that (≤ 1e-12 of
+/// its largest component, the bound of the tree-against-dense test). The fused
+/// trigonometry-and-θ̈ call gives bitwise what the separate fused calls give from a fresh
+/// anchor; carried from an anchor 0.9 of the reach away, its trigonometry is within 4.5e-16
+/// of the full computation's (two ulps of 1: each within an ulp of the true value, the
+/// carried bound being tested in `chain`) and θ̈ within 1e-12 as above. Skipped (passes trivially, with a note) on a CPU
 /// without AVX2 and FMA.
 #[test]
 fn avx2_fma_and_portable_paths_agree_to_rounding() {
@@ -424,7 +427,8 @@ fn avx2_fma_and_portable_paths_agree_to_rounding() {
         }
         let m = model();
         let mut rng = SplitMix(23);
-        let (mut worst_trig, mut worst_qdd): (f64, f64) = (0.0, 0.0);
+        let (mut worst_trig, mut worst_qdd) = (0.0f64, 0.0f64);
+        let (mut worst_carried_trig, mut worst_carried) = (0.0f64, 0.0f64);
         for phase in Phase::ALL {
             for _ in 0..1000 {
                 let (q, qd) = rng.state(1.0, 5.0);
@@ -441,9 +445,49 @@ fn avx2_fma_and_portable_paths_agree_to_rounding() {
                 // SAFETY: AVX2 and FMA checked above.
                 let b = unsafe { m.accelerations_avx2(phase, &wide, &qd, &mo, 0.31) };
                 let mut fused = Trig::PADDING;
+                let mut anchor = TrigAnchor::default();
                 // SAFETY: AVX2 and FMA checked above.
-                let c =
-                    unsafe { m.accelerations_and_trig_avx2(phase, &q, &qd, &mo, 0.31, &mut fused) };
+                let c = unsafe {
+                    m.accelerations_and_trig_avx2(
+                        phase,
+                        &q,
+                        &qd,
+                        &mo,
+                        0.31,
+                        &mut fused,
+                        &mut anchor,
+                    )
+                };
+                // Near the anchor just set: carried, not computed in full.
+                let near = q.map(|t| t + 0.9 * ROTATION_REACH);
+                let (mut carried, mut full) = (Trig::PADDING, Trig::PADDING);
+                // SAFETY: AVX2 and FMA checked above.
+                let e = unsafe {
+                    m.accelerations_and_trig_avx2(
+                        phase,
+                        &near,
+                        &qd,
+                        &mo,
+                        0.31,
+                        &mut carried,
+                        &mut anchor,
+                    )
+                };
+                assert_eq!(anchor.theta[0], q[0], "the anchor stays where it was");
+                let mut fresh = TrigAnchor::default();
+                // SAFETY: AVX2 and FMA checked above.
+                let f = unsafe {
+                    m.accelerations_and_trig_avx2(
+                        phase, &near, &qd, &mo, 0.31, &mut full, &mut fresh,
+                    )
+                };
+                let (e, f) = (e.unwrap(), f.unwrap());
+                worst_carried = worst_carried.max((e - f).amax() / f.amax());
+                for j in 0..N_SEG {
+                    worst_carried_trig = worst_carried_trig
+                        .max((carried.sin[j] - full.sin[j]).abs())
+                        .max((carried.cos[j] - full.cos[j]).abs());
+                }
                 // SAFETY: AVX2 and FMA checked above.
                 let d = unsafe { m.accelerations_q_avx2(phase, &q, &qd, &mo, 0.31) };
                 let (a, b, c, d) = (a.unwrap(), b.unwrap(), c.unwrap(), d.unwrap());
@@ -455,7 +499,12 @@ fn avx2_fma_and_portable_paths_agree_to_rounding() {
             }
         }
         assert!(worst_trig <= 2.3e-16, "trigonometry {worst_trig:e}");
+        assert!(
+            worst_carried_trig <= 4.5e-16,
+            "carried {worst_carried_trig:e}"
+        );
         assert!(worst_qdd <= 1e-12, "θ̈ {worst_qdd:e}");
+        assert!(worst_carried <= 1e-12, "θ̈ carried {worst_carried:e}");
     }
 }
 

@@ -111,11 +111,14 @@ impl AccelerationsEntry {
     }
 }
 
-/// `θ → (cos θ, sin θ)`.
+/// `θ → (cos θ, sin θ)`, and the anchor the evaluations carry their trigonometry from
+/// ([`OnyshkoWinter::accelerations_and_trig`]): the last full computation, moved whenever
+/// an angle has gone more than 1/64 rad from it.
 struct TrigEntry {
     valid: bool,
     q: Q,
     trig: Trig,
+    anchor: crate::onyshko_winter::chain::TrigAnchor,
 }
 
 impl Default for TrigEntry {
@@ -124,6 +127,7 @@ impl Default for TrigEntry {
             valid: false,
             q: Q::zeros(),
             trig: Trig::PADDING,
+            anchor: Default::default(),
         }
     }
 }
@@ -373,6 +377,7 @@ impl<'a> PhaseSystem<'a> {
                     moments,
                     self.s,
                     &mut cache.trig,
+                    &mut cache.anchor,
                 )
             }
         };
