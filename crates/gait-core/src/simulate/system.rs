@@ -366,11 +366,12 @@ impl<'a> PhaseSystem<'a> {
             if cache.is_at(y) {
                 self.model
                     .accelerations_trig(self.phase, &cache.trig, &qd, moments, self.s)
+                    .ok()
             } else {
                 let cache = &mut *cache;
                 cache.q = y.fixed_rows::<7>(0).into_owned();
                 cache.valid = true;
-                self.model.accelerations_and_trig(
+                self.model.try_accelerations_and_trig(
                     self.phase,
                     &cache.q,
                     &qd,
@@ -381,13 +382,23 @@ impl<'a> PhaseSystem<'a> {
                 )
             }
         };
-        *qdd = solved.map_err(|e| match e {
-            crate::GaitError::SingularMassMatrix { phase, .. } => {
-                crate::GaitError::SingularMassMatrix { t, phase }
+        match solved {
+            Some(solved) => {
+                *qdd = solved;
+                Ok(())
             }
-            other => other,
-        })?;
-        Ok(())
+            None => Err(self.singular(t)),
+        }
+    }
+
+    /// The error of a mass matrix that is not positive definite at `t`.
+    #[cold]
+    #[inline(never)]
+    fn singular(&self, t: f64) -> GaitError {
+        GaitError::SingularMassMatrix {
+            t,
+            phase: self.phase.to_string(),
+        }
     }
 
     /// Keep `(t, y) → (θ̈, moments)` for the event functions and the observer.

@@ -567,3 +567,37 @@ fn batch_event_values_equal_one_at_a_time() {
         }
     }
 }
+
+/// A state where `[a_ij]` cannot be solved (a NaN angle: the solves refuse a matrix that is
+/// not positive definite, NaN included) is an error naming the time and the phase, from the
+/// integrators' path (`rhs`, which makes the error in a cold path) and from the event
+/// functions' (`accelerations`, which solves and caches) alike; a state that can be solved
+/// at the same time is not.
+#[test]
+fn unsolvable_state_is_an_error_naming_time_and_phase() {
+    use crate::integrate::OdeSystem;
+    use system::PhaseSystem;
+
+    let (model, _, init) = synthetic_step();
+    let schedule = constant([12.0, -8.0, 15.0, -20.0, 5.0, 3.0]);
+    for phase in Phase::ALL {
+        let mut sys = PhaseSystem::new(&model, &schedule, phase, 0.0, init.s);
+        let (mut q, qd) = (Q::from(init.theta), Q::from(init.omega));
+        let mut dydt = system::State::zeros();
+        assert!(sys.rhs(0.25, &join(&q, &qd), &mut dydt).is_ok(), "{phase}");
+        q[3] = f64::NAN;
+        let y = join(&q, &qd);
+        let named = |e: crate::GaitError, at: f64| {
+            matches!(e, crate::GaitError::SingularMassMatrix { t, phase: ref named }
+                if t == at && *named == phase.to_string())
+        };
+        assert!(
+            named(sys.rhs(0.25, &y, &mut dydt).unwrap_err(), 0.25),
+            "{phase}"
+        );
+        assert!(
+            named(sys.accelerations(0.5, &y).unwrap_err(), 0.5),
+            "{phase}"
+        );
+    }
+}
