@@ -411,35 +411,18 @@ impl OnyshkoWinter {
         trig: &mut Trig,
         anchor: &mut TrigAnchor,
     ) -> Result<Q> {
-        Self::solved(
-            phase,
-            self.try_accelerations_and_trig(phase, q, qd, moments, s, trig, anchor),
-        )
-    }
-
-    /// [`Self::accelerations_and_trig`], `None` for a mass matrix that is not positive
-    /// definite (the simulator's evaluations make their own error, in a cold path).
-    #[inline]
-    #[allow(clippy::too_many_arguments)] // the inputs of an evaluation plus its two outputs
-    pub fn try_accelerations_and_trig(
-        &self,
-        phase: Phase,
-        q: &Q,
-        qd: &Q,
-        moments: &Moments,
-        s: f64,
-        trig: &mut Trig,
-        anchor: &mut TrigAnchor,
-    ) -> Option<Q> {
         #[cfg(target_arch = "x86_64")]
         if crate::math::has_avx2_fma() {
             // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
-            return unsafe {
-                self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig, anchor)
-            };
+            let solved =
+                unsafe { self.accelerations_and_trig_avx2(phase, q, qd, moments, s, trig, anchor) };
+            return Self::solved(phase, solved);
         }
         *trig = anchor.trig_of::<false>(q);
-        self.accelerations_portable(phase, trig, qd, moments, s)
+        Self::solved(
+            phase,
+            self.accelerations_portable(phase, trig, qd, moments, s),
+        )
     }
 
     /// [`Self::accelerations`] with the trigonometry of θ already done (the simulator

@@ -352,43 +352,83 @@ impl<'a> PhaseSystem<'a> {
         Ok(())
     }
 
-    /// θ̈ at `(t, y)` into `qdd` and the joint moments used into `moments`, solved with the
-    /// cached trigonometry if an event function just did it here, else both in one call
-    /// (which leaves the trigonometry of `y` in the cache). Not cached: the integrators
-    /// ask at new points only, and [`OdeSystem::accepted`] hands over a step's end.
+    /// θ̈ at `(t, y)` into `qdd` and the joint moments used into `moments`, by
+    /// [`Self::derivative`] (with the cached trigonometry if an event function just did it
+    /// here; otherwise it leaves the trigonometry of `y` in the cache). Not cached.
     #[inline]
     fn solve(&self, t: f64, y: &State, qdd: &mut Q, moments: &mut Moments) -> Result<()> {
-        let qd = self.velocities(y);
         *moments = self.moments_uncached(t, y);
+        let mut dydt = State::zeros();
+        if !self.derivative(y, moments, &mut dydt) {
+            return Err(self.singular(t));
+        }
+        *qdd = dydt.fixed_rows::<7>(7).into_owned();
+        Ok(())
+    }
+
+    /// `y' = [θ̇, θ̈]` into `dydt` with the joint moments `moments` (θ̇1 = 0 in Phase 3);
+    /// `false` if `[a_ij]` is not positive definite. On an x86-64 CPU with AVX2 and FMA the
+    /// whole of it (the trigonometry cache, the trigonometry, the solve and the writes into
+    /// `dydt`) is one function compiled for them, so that nothing crosses a call but the
+    /// pointers: −1.6 M instructions per simulated RK4 step against calling the model's
+    /// AVX2 entry point from here (its arguments and its `Option<Q>` went through the
+    /// stack, and the portable fallback inlined here made a 2 kB frame).
+    #[inline]
+    fn derivative(&self, y: &State, moments: &Moments, dydt: &mut State) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if crate::math::has_avx2_fma() {
+            // SAFETY: the CPU supports AVX2 and FMA (run-time check above).
+            return unsafe { self.derivative_avx2(y, moments, dydt) };
+        }
+        self.derivative_portable(y, moments, dydt)
+    }
+
+    /// [`Self::derivative`] compiled for AVX2 and FMA, the trigonometry fused.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn derivative_avx2(&self, y: &State, moments: &Moments, dydt: &mut State) -> bool {
+        self.derivative_body::<true>(y, moments, dydt)
+    }
+
+    /// [`Self::derivative`] without AVX2 (kept out of line, so that it does not weigh on
+    /// the caller's frame).
+    #[inline(never)]
+    fn derivative_portable(&self, y: &State, moments: &Moments, dydt: &mut State) -> bool {
+        self.derivative_body::<false>(y, moments, dydt)
+    }
+
+    /// The body of both variants: the same arithmetic as
+    /// [`OnyshkoWinter::accelerations_and_trig`] (or `accelerations_trig` when an event
+    /// function has just done the trigonometry of `y`), bitwise.
+    #[inline(always)]
+    fn derivative_body<const FUSED: bool>(
+        &self,
+        y: &State,
+        moments: &Moments,
+        dydt: &mut State,
+    ) -> bool {
+        let qd = self.velocities(y);
         let solved = {
             // The borrow ends with this block; the model does not look at the cache.
             let mut cache = self.cache.trig.borrow_mut();
-            if cache.is_at(y) {
-                self.model
-                    .accelerations_trig(self.phase, &cache.trig, &qd, moments, self.s)
-                    .ok()
-            } else {
-                let cache = &mut *cache;
+            let cache = &mut *cache;
+            if !cache.is_at(y) {
                 cache.q = y.fixed_rows::<7>(0).into_owned();
                 cache.valid = true;
-                self.model.try_accelerations_and_trig(
-                    self.phase,
-                    &cache.q,
-                    &qd,
-                    moments,
-                    self.s,
-                    &mut cache.trig,
-                    &mut cache.anchor,
-                )
+                cache.trig = cache.anchor.trig_of::<FUSED>(&cache.q);
             }
+            self.model
+                .accelerations_portable(self.phase, &cache.trig, &qd, moments, self.s)
         };
-        match solved {
-            Some(solved) => {
-                *qdd = solved;
-                Ok(())
-            }
-            None => Err(self.singular(t)),
-        }
+        let Some(qdd) = solved else {
+            return false;
+        };
+        dydt.fixed_rows_mut::<7>(0).copy_from(&qd);
+        dydt.fixed_rows_mut::<7>(7).copy_from(&qdd);
+        true
     }
 
     /// The error of a mass matrix that is not positive definite at `t`.
@@ -424,19 +464,14 @@ impl OdeSystem<NY> for PhaseSystem<'_> {
     #[inline]
     fn rhs(&mut self, t: f64, y: &State, dydt: &mut State) -> Result<()> {
         self.check_limits(t)?;
-        let mut qdd = Q::zeros();
-        let mut moments = Moments::zeros();
         // The integrators ask at new points only: no look-up, and nothing cached (the step's
         // end comes through `accepted`).
-        self.solve(t, y, &mut qdd, &mut moments)?;
-        // `velocities(y)`, written in place (returning it measured +1.5 M instructions per
-        // simulated RK4 step).
-        dydt.fixed_rows_mut::<7>(0).copy_from(&y.fixed_rows::<7>(7));
-        if self.phase == Phase::FootFlat {
-            dydt[0] = 0.0;
+        let moments = self.moments_uncached(t, y);
+        if self.derivative(y, &moments, dydt) {
+            Ok(())
+        } else {
+            Err(self.singular(t))
         }
-        dydt.fixed_rows_mut::<7>(7).copy_from(&qdd);
-        Ok(())
     }
 
     /// Keeps θ̈ at the step's end (the lower half of `dydt`) with the moments there, for the
