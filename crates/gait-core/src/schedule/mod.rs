@@ -60,4 +60,4 @@ mod tests;
 pub use fourier::FourierJoint;
 pub use moment_schedule::MomentSchedule;
 pub use perturbation::{joint_index, Perturbation, Window};
-pub use table::{Interpolation, MomentTable, TimeBase};
+pub use table::{Interpolation, MomentTable, TablePiece, TimeBase};

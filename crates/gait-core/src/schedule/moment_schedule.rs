@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::fourier::{fundamental, FourierJoint};
 use super::perturbation::{Perturbation, Window};
-use super::table::MomentTable;
+use super::table::{MomentTable, TablePiece};
 use crate::error::{GaitError, Result};
 use crate::onyshko_winter::{Moments, Phase, MOMENT_NAMES, N_MOMENTS};
 
@@ -269,6 +269,45 @@ impl MomentSchedule {
                     })
                     .fold(base.next_breakpoint(t, phase, phase_start), f64::min)
             }
+        }
+    }
+
+    /// The table piece that [`Self::at`] evaluates at `(t, phase, phase_start)` before any
+    /// perturbation ([`Self::perturbations`], applied after it in order), for a caller that
+    /// evaluates at many nearby times: [`TablePiece::at`] then gives bitwise what `at` gives
+    /// (perturbations aside) while `t` stays in the piece. `None` unless the schedule is a
+    /// table, a per-phase schedule whose phase is a table, or one of those perturbed, and
+    /// `t` falls strictly inside a table interval.
+    pub fn local_piece(&self, t: f64, phase: Phase, phase_start: f64) -> Option<TablePiece> {
+        match self {
+            Self::Perturbed { base, .. } => base.unperturbed_piece(t, phase, phase_start),
+            _ => self.unperturbed_piece(t, phase, phase_start),
+        }
+    }
+
+    /// [`Self::local_piece`] of a schedule that is not itself perturbed.
+    fn unperturbed_piece(&self, t: f64, phase: Phase, phase_start: f64) -> Option<TablePiece> {
+        match self {
+            Self::Table(table) => table.piece_at(t, 0.0),
+            Self::PerPhase {
+                phases,
+                relative_time,
+            } => match &*phases[phase.index().min(3)] {
+                // `at` hands the inner table `t − phase_start` (relative) or `t`.
+                Self::Table(table) => {
+                    table.piece_at(t, if *relative_time { phase_start } else { 0.0 })
+                }
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// The perturbations [`Self::at`] applies last (none unless `Perturbed`).
+    pub fn perturbations(&self) -> &[Perturbation] {
+        match self {
+            Self::Perturbed { perturbations, .. } => perturbations,
+            _ => &[],
         }
     }
 

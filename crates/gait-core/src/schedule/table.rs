@@ -97,6 +97,48 @@ impl TimeBase {
 /// Interval polynomial coefficients `[c0, c1, c2, c3]` for each joint.
 type Piece = [[f64; 4]; N_MOMENTS];
 
+/// `Σ_k c_k dx^k` for each joint, by Horner's rule: the one evaluation of a piece, shared
+/// by [`MomentTable::at_knot_coordinate`] and [`TablePiece::at`] so that they agree bitwise.
+#[inline(always)]
+fn cubic(piece: &Piece, dx: f64) -> Moments {
+    Moments::from_fn(|j, _| {
+        let [c0, c1, c2, c3] = piece[j];
+        c0 + dx * (c1 + dx * (c2 + dx * c3))
+    })
+}
+
+/// One interval of a [`MomentTable`] ([`MomentTable::piece_at`]): while the table
+/// coordinate of `t − shift` stays in `[lo, hi)`, [`Self::at`] gives bitwise what the table
+/// gives, without the look-up of the interval (a simulation asks at every evaluation, and
+/// stays in one interval for many steps: RK4 at h = 1e-4 on the shipped 2 ms tables, 20).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TablePiece {
+    time_base: TimeBase,
+    /// Subtracted from `t` before the conversion to the table coordinate (s): the phase's
+    /// start for a phase-relative table, else 0.
+    shift: f64,
+    /// Lowest coordinate of the piece (s or %): `x_i`, or the float after `x_0` for the
+    /// first interval, whose left end is the held first row.
+    lo: f64,
+    /// `x_{i+1}` (s or %), excluded: the next interval (or the held last row) starts there.
+    hi: f64,
+    /// `x_i`, the origin of the cubic (s or %).
+    origin: f64,
+    piece: Piece,
+}
+
+impl TablePiece {
+    /// Moments (N·m) at time `t` (s), or `None` if `t` is outside the piece.
+    #[inline]
+    pub fn at(&self, t: f64) -> Option<Moments> {
+        let x = self.time_base.to_table(t - self.shift);
+        if !(x >= self.lo && x < self.hi) {
+            return None;
+        }
+        Some(cubic(&self.piece, x - self.origin))
+    }
+}
+
 /// A tabulated moment history. Outside `[x_0, x_{n−1}]` it **holds the end values** (the first
 /// row before the table, the last row after it): no extrapolation.
 ///
@@ -343,10 +385,28 @@ impl MomentTable {
         let (Some(piece), Some(&xi)) = (self.pieces.get(i), self.x.get(i)) else {
             return Moments::zeros();
         };
-        let dx = x - xi;
-        Moments::from_fn(|j, _| {
-            let [c0, c1, c2, c3] = piece[j];
-            c0 + dx * (c1 + dx * (c2 + dx * c3))
+        cubic(piece, x - xi)
+    }
+
+    /// The interval's cubic that [`Self::at_time`] evaluates at `t − shift`, to evaluate at
+    /// nearby times without finding the interval again ([`TablePiece::at`]); `None` unless
+    /// the coordinate is strictly inside the table (the held end rows are not pieces).
+    pub fn piece_at(&self, t: f64, shift: f64) -> Option<TablePiece> {
+        let x = self.time_base.to_table(t - shift);
+        let (&x_first, &x_last) = (self.x.first()?, self.x.last()?);
+        if !(x > x_first && x < x_last) {
+            return None;
+        }
+        let i = self.interval(x, x_first);
+        let (&origin, &hi) = (self.x.get(i)?, self.x.get(i + 1)?);
+        Some(TablePiece {
+            time_base: self.time_base,
+            shift,
+            // The first interval's left end is the held first row, not the cubic.
+            lo: if i == 0 { x_first.next_up() } else { origin },
+            hi,
+            origin,
+            piece: *self.pieces.get(i)?,
         })
     }
 

@@ -1061,3 +1061,100 @@ fn breakpoints_are_the_knots_and_window_edges_after_t() {
     }
     assert_eq!(stops, [0.1, 0.12, 0.2, 0.25, 0.4, f64::INFINITY]);
 }
+
+// ---------------------------------------------------------------- cached pieces
+
+/// A table piece gives bitwise what the schedule gives at every time inside it, and `None`
+/// outside it: for a plain table in seconds and in percent, a phase-relative and an
+/// absolute per-phase table, and those perturbed (the pieces are the base's; the
+/// perturbations come after). 4 000 random times each, each tried at twenty nearby times
+/// ±2 % of the table's span (so many fall outside the piece). The held end rows have no
+/// piece; schedules that are not tables (or a perturbed perturbed one) have none.
+#[test]
+fn table_pieces_give_bitwise_the_schedules_values_inside_and_none_outside() {
+    let knots = uneven_knots();
+    let cubic = table(Interpolation::CubicSpline, &knots, |j, t| {
+        (3.0 * t + j as f64).sin()
+    });
+    let linear = table(Interpolation::Linear, &knots, linear_fn);
+    let percent = MomentTable::new(
+        TimeBase::Percent { step_time: 0.55 },
+        Interpolation::CubicSpline,
+        vec![0.0, 10.0, 35.0, 60.0, 100.0],
+        (0..5)
+            .map(|i| [i as f64, -2.0 * i as f64, 1.0, 0.5, (i * i) as f64, 3.0])
+            .collect(),
+    )
+    .unwrap();
+    let tab = |t: &MomentTable| MomentSchedule::Table(t.clone());
+    let per_phase = |relative| {
+        MomentSchedule::per_phase(
+            [tab(&cubic), tab(&linear), tab(&percent), tab(&cubic)],
+            relative,
+        )
+        .unwrap()
+    };
+    let perturb = |s: MomentSchedule| {
+        s.perturbed(vec![
+            Perturbation::parse("left_ankle:phase1:+20%").unwrap(),
+            Perturbation::parse("right_knee:t0.3-0.6:+5Nm").unwrap(),
+        ])
+        .unwrap()
+    };
+    let schedules = [
+        tab(&cubic),
+        tab(&linear),
+        tab(&percent),
+        per_phase(true),
+        per_phase(false),
+        perturb(per_phase(true)),
+        perturb(tab(&percent)),
+    ];
+    let mut rng = Rng(41);
+    let (mut inside, mut outside) = (0usize, 0usize);
+    for schedule in &schedules {
+        for _ in 0..4000 {
+            let phase = Phase::ALL[(rng.next().abs() * 4.0) as usize % 4];
+            let phase_start = 0.2 * rng.next().abs();
+            let t = phase_start + 0.6 * rng.next();
+            let Some(piece) = schedule.local_piece(t, phase, phase_start) else {
+                continue;
+            };
+            for _ in 0..20 {
+                let u = t + 0.02 * rng.next();
+                let full = schedule.at(u, phase, phase_start);
+                match piece.at(u) {
+                    Some(mut m) => {
+                        for p in schedule.perturbations() {
+                            p.apply(&mut m, u, phase);
+                        }
+                        assert_eq!(m.map(f64::to_bits), full.map(f64::to_bits), "t = {u}");
+                        inside += 1;
+                    }
+                    None => outside += 1,
+                }
+            }
+        }
+    }
+    assert!(
+        inside > 100_000 && outside > 10_000,
+        "{inside} inside, {outside} outside"
+    );
+
+    // The held ends and the knots bounding a piece.
+    let plain = tab(&cubic);
+    for t in [-1.0, 0.0, 1.0, 2.0, f64::NAN] {
+        assert!(plain.local_piece(t, Phase::HeelPivot, 0.0).is_none(), "{t}");
+    }
+    let first = plain.local_piece(0.01, Phase::HeelPivot, 0.0).unwrap();
+    assert!(first.at(0.0).is_none() && first.at(0.07).is_none());
+    assert!(first.at(0.0f64.next_up()).is_some() && first.at(0.07f64.next_down()).is_some());
+    let inner = plain.local_piece(0.3, Phase::HeelPivot, 0.0).unwrap();
+    assert!(inner.at(0.21).is_some() && inner.at(0.4).is_none());
+    // No piece for what is not a table.
+    let c = MomentSchedule::Constant { moments: [1.0; 6] };
+    assert!(c.local_piece(0.5, Phase::HeelPivot, 0.0).is_none());
+    assert!(perturb(perturb(tab(&cubic)))
+        .local_piece(0.5, Phase::HeelPivot, 0.0)
+        .is_none());
+}

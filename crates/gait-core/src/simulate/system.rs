@@ -7,7 +7,7 @@ use crate::integrate::OdeSystem;
 use crate::math::Vector;
 use crate::onyshko_winter::chain::Trig;
 use crate::onyshko_winter::{Moments, OnyshkoWinter, Phase, Point, Q};
-use crate::schedule::MomentSchedule;
+use crate::schedule::{MomentSchedule, TablePiece};
 use crate::{GaitError, Result};
 
 /// State size: `y = [θ1…θ7, θ̇1…θ̇7]`.
@@ -81,6 +81,9 @@ struct Cache {
     /// `t → ` the schedule's moments: RK4's two middle stages share a time, and the
     /// schedule does not depend on the state.
     scheduled: RefCell<Option<(f64, Moments)>>,
+    /// The schedule's table piece at the last look-up, if it has one
+    /// ([`MomentSchedule::local_piece`]): the next times inside it skip the look-up.
+    piece: RefCell<Option<TablePiece>>,
     /// Wall-clock deadline and the budget it came from (s).
     deadline: Cell<Option<(std::time::Instant, f64)>>,
     /// Right-hand-side evaluations, for checking the deadline every 64th.
@@ -282,7 +285,7 @@ impl<'a> PhaseSystem<'a> {
             match &*cache {
                 Some((t_last, moments)) if *t_last == t => *moments,
                 _ => {
-                    let moments = self.schedule.at(t, self.phase, self.phase_start);
+                    let moments = self.scheduled_at(t);
                     *cache = Some((t, moments));
                     moments
                 }
@@ -298,6 +301,30 @@ impl<'a> PhaseSystem<'a> {
                 scheduled + feedback.moments(t, self.phase, &q, &qd)
             }
         }
+    }
+
+    /// The schedule's moments at `t`, bitwise [`MomentSchedule::at`]: from the cached table
+    /// piece while `t` stays in it (then the perturbations, in order, as `at` applies
+    /// them), else by the full look-up, which also caches the piece there.
+    #[inline(always)]
+    fn scheduled_at(&self, t: f64) -> Moments {
+        let from_piece = self.cache.piece.borrow().as_ref().and_then(|p| p.at(t));
+        match from_piece {
+            Some(mut moments) => {
+                for p in self.schedule.perturbations() {
+                    p.apply(&mut moments, t, self.phase);
+                }
+                moments
+            }
+            None => self.scheduled_at_new_piece(t),
+        }
+    }
+
+    /// [`Self::scheduled_at`] outside the cached piece: once per table interval.
+    #[inline(never)]
+    fn scheduled_at_new_piece(&self, t: f64) -> Moments {
+        *self.cache.piece.borrow_mut() = self.schedule.local_piece(t, self.phase, self.phase_start);
+        self.schedule.at(t, self.phase, self.phase_start)
     }
 
     /// θ, θ̇ (θ̇1 = 0 in Phase 3) and θ̈ at `(t, y)`.

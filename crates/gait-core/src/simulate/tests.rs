@@ -601,3 +601,42 @@ fn unsolvable_state_is_an_error_naming_time_and_phase() {
         );
     }
 }
+
+/// The phase system's moments (through its cached table piece) are bitwise the schedule's,
+/// for the shipped per-phase schedule and for it perturbed, at the times an RK4 step of
+/// 1e-4 s visits in each phase (stages included) and at random times in any order.
+#[test]
+fn phase_system_moments_are_bitwise_the_schedules() {
+    use system::PhaseSystem;
+
+    let sc = crate::scenario::Scenario::normal_walking().unwrap();
+    let model = sc.model().unwrap();
+    let perturbed = sc
+        .schedule
+        .clone()
+        .perturbed(vec![
+            crate::schedule::Perturbation::parse("left_ankle:phase1:+20%").unwrap(),
+            crate::schedule::Perturbation::parse("M_rh:t0.2-0.3:-4Nm").unwrap(),
+        ])
+        .unwrap();
+    let y = join(&Q::from(sc.initial.theta), &Q::from(sc.initial.omega));
+    let mut rng = SplitMix(5);
+    for schedule in [&sc.schedule, &perturbed] {
+        for (phase, phase_start) in Phase::ALL.into_iter().zip([0.0, 0.07, 0.13, 0.35]) {
+            let sys = PhaseSystem::new(&model, schedule, phase, phase_start, sc.initial.s);
+            let mut times: Vec<f64> = (0..3000)
+                .flat_map(|n| [0.0, 0.5, 1.0].map(|c| phase_start + (n as f64 + c) * 1e-4))
+                .collect();
+            times.extend((0..500).map(|_| rng.uniform(phase_start - 0.05, phase_start + 0.4)));
+            for t in times {
+                let cached = sys.moments(t, &y);
+                let full = schedule.at(t, phase, phase_start);
+                assert_eq!(
+                    cached.map(f64::to_bits),
+                    full.map(f64::to_bits),
+                    "{phase} t = {t}"
+                );
+            }
+        }
+    }
+}
