@@ -180,15 +180,20 @@ impl<G, const N: usize> Event<G, N> {
     }
 }
 
+#[inline]
 fn check_finite(g: f64, t: f64) -> Result<()> {
     if g.is_finite() {
         Ok(())
     } else {
-        Err(GaitError::invalid_argument(
-            "event function",
-            format!("returned {g} at t = {t}"),
-        ))
+        Err(not_finite(g, t))
     }
+}
+
+/// The error of an event function that returned a non-finite `g` at `t`.
+#[cold]
+#[inline(never)]
+fn not_finite(g: f64, t: f64) -> GaitError {
+    GaitError::invalid_argument("event function", format!("returned {g} at t = {t}"))
 }
 
 /// [`EventFunction::values`] at `(t, y)`, each value checked to be finite.
@@ -204,6 +209,10 @@ where
     G: EventFunction<S, N>,
 {
     G::values(events, t, y, sys, g)?;
+    // Every step end: one branch-free pass, the error (the first non-finite value) apart.
+    if g.iter().fold(true, |finite, v| finite & v.is_finite()) {
+        return Ok(());
+    }
     g.iter().try_for_each(|&v| check_finite(v, t))
 }
 
