@@ -8,17 +8,20 @@
 //! - `simulate`: the whole step, as the bench runs it (5 570 steps, 22 284 evaluations);
 //! - `RK4 steps`: 5 570 bare RK4 steps of the Phase 2 system (no events, no observer);
 //! - `right-hand sides`: 22 280 evaluations of that system (moments, θ̈, cache upkeep);
-//! - `θ̈ alone`: 22 280 calls of [`OnyshkoWinter::accelerations`], each at a state that
-//!   depends on the previous result (as the stages of a step do);
+//! - `θ̈ alone`: 22 280 calls of [`OnyshkoWinter::accelerations_and_trig`], each at a state
+//!   that depends on the previous result (as the stages of a step do), the trigonometry
+//!   carried from an anchor as the simulator carries it;
 //! - `schedule`: 22 280 look-ups of the moment table.
 //!
 //! The differences estimate the events and observer (simulate − RK4 steps), the integrator
 //! (RK4 steps − right-hand sides) and the right-hand side's upkeep (right-hand sides − θ̈
 //! alone). Each figure is the fastest of eight rounds of 40 repetitions, in ms per step.
 //!
-//! [`OnyshkoWinter::accelerations`]: gait_core::onyshko_winter::OnyshkoWinter::accelerations
+//! [`OnyshkoWinter::accelerations_and_trig`]:
+//!     gait_core::onyshko_winter::OnyshkoWinter::accelerations_and_trig
 
 use gait_core::integrate::{Integrator, OdeSystem, Rk4};
+use gait_core::onyshko_winter::chain::{Trig, TrigAnchor};
 use gait_core::onyshko_winter::Phase;
 use gait_core::simulate::system::{join, PhaseSystem};
 use gait_core::simulate::{simulate, IntegratorChoice, Recording, SimOptions};
@@ -78,9 +81,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     });
     let moments = sc.schedule.at(0.01, Phase::HeelPivot, 0.0);
     let accelerations = fastest(|| {
-        let mut q = q0;
+        let (mut q, mut trig, mut anchor) = (q0, Trig::PADDING, TrigAnchor::default());
         for k in 0..EVALUATIONS {
-            let qdd = model.accelerations(Phase::HeelPivot, &q, &qd0, &moments, sc.initial.s);
+            let qdd = model.accelerations_and_trig(
+                Phase::HeelPivot,
+                &q,
+                &qd0,
+                &moments,
+                sc.initial.s,
+                &mut trig,
+                &mut anchor,
+            );
             q[0] = q0[0] + 1e-9 * k as f64 + 1e-20 * qdd.map_or(0.0, |a| a[3]);
         }
         black_box(q);
