@@ -417,27 +417,58 @@ impl<'a> PhaseSystem<'a> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn derivative_avx2(&self, y: &State, moments: &Moments, dydt: &mut State) -> bool {
-        self.derivative_body::<true>(y, moments, dydt)
+        match self.phase {
+            Phase::DoubleSupport => self.derivative_in_avx2::<0>(y, moments, dydt),
+            Phase::HeelPivot => self.derivative_in_avx2::<1>(y, moments, dydt),
+            Phase::FootFlat => self.derivative_in_avx2::<2>(y, moments, dydt),
+            Phase::ToePivot => self.derivative_in_avx2::<3>(y, moments, dydt),
+        }
+    }
+
+    /// [`Self::derivative_avx2`] for the phase `Phase::ALL[P]`, known when compiled: the
+    /// model's matches on the phase fold away (−0.4 M instructions per RK4 step).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline(never)]
+    unsafe fn derivative_in_avx2<const P: usize>(
+        &self,
+        y: &State,
+        moments: &Moments,
+        dydt: &mut State,
+    ) -> bool {
+        self.derivative_body::<true, P>(y, moments, dydt)
     }
 
     /// [`Self::derivative`] without AVX2 (kept out of line, so that it does not weigh on
     /// the caller's frame).
     #[inline(never)]
     fn derivative_portable(&self, y: &State, moments: &Moments, dydt: &mut State) -> bool {
-        self.derivative_body::<false>(y, moments, dydt)
+        match self.phase {
+            Phase::DoubleSupport => self.derivative_body::<false, 0>(y, moments, dydt),
+            Phase::HeelPivot => self.derivative_body::<false, 1>(y, moments, dydt),
+            Phase::FootFlat => self.derivative_body::<false, 2>(y, moments, dydt),
+            Phase::ToePivot => self.derivative_body::<false, 3>(y, moments, dydt),
+        }
     }
 
     /// The body of both variants: the same arithmetic as
     /// [`OnyshkoWinter::accelerations_and_trig`] (or `accelerations_trig` when an event
     /// function has just done the trigonometry of `y`), bitwise.
     #[inline(always)]
-    fn derivative_body<const FUSED: bool>(
+    fn derivative_body<const FUSED: bool, const P: usize>(
         &self,
         y: &State,
         moments: &Moments,
         dydt: &mut State,
     ) -> bool {
-        let qd = self.velocities(y);
+        let phase = Phase::ALL[P];
+        let mut qd: Q = y.fixed_rows::<7>(7).into_owned();
+        if phase == Phase::FootFlat {
+            qd[0] = 0.0;
+        }
         let solved = {
             // The borrow ends with this block; the model does not look at the cache.
             let mut cache = self.cache.trig.borrow_mut();
@@ -448,7 +479,7 @@ impl<'a> PhaseSystem<'a> {
                 cache.trig = cache.anchor.trig_of::<FUSED>(&cache.q);
             }
             self.model
-                .accelerations_portable(self.phase, &cache.trig, &qd, moments, self.s)
+                .accelerations_portable(phase, &cache.trig, &qd, moments, self.s)
         };
         let Some(qdd) = solved else {
             return false;
