@@ -80,7 +80,7 @@ impl FastCoefficients {
     /// `([a_ij], b)` without the joint-moment and spring terms (added by the caller).
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // constant-bound loops over several arrays at once
-    pub fn assemble(
+    pub fn assemble<const FUSED: bool>(
         &self,
         trig: &Trig,
         qd: &[f64; N_SEG],
@@ -90,10 +90,13 @@ impl FastCoefficients {
     ) {
         let qd2: [f64; N_SEG] = std::array::from_fn(|j| qd[j] * qd[j]);
         let (cos, sin) = (&trig.cos, &trig.sin);
-        for i in 0..N_SEG {
-            b[i] -= gravity * (self.lever_x[i] * cos[i] - self.lever_y[i] * sin[i]);
-        }
         if self.cosine_only {
+            // Fused when `FUSED` (the AVX2 build): one rounding less per product and sum,
+            // and fewer instructions (−0.7 M on a simulated RK4 step, ≈ −2.5 % time).
+            let madd = crate::math::madd::<FUSED>;
+            for i in 0..N_SEG {
+                b[i] -= gravity * madd(self.lever_x[i], cos[i], -(self.lever_y[i] * sin[i]));
+            }
             // a_ij = c_ij cos(θ_i − θ_j), and the velocity terms by two products with the
             // symmetric [c_ij]:
             // Σ_j c_ij sin(θ_i − θ_j) θ̇_j² = sin θ_i Σ_j c_ij cos θ_j θ̇_j²
@@ -106,15 +109,18 @@ impl FastCoefficients {
                 let (cos_qd2, sin_qd2) = (cos[j] * qd2[j], sin[j] * qd2[j]);
                 let column = &self.c[j];
                 for i in 0..LANES {
-                    a[j][i] = column[i] * (cos[j] * cos[i] + sin[j] * sin[i]);
-                    c_cos[i] += column[i] * cos_qd2;
-                    c_sin[i] += column[i] * sin_qd2;
+                    a[j][i] = column[i] * madd(sin[j], sin[i], cos[j] * cos[i]);
+                    c_cos[i] = madd(column[i], cos_qd2, c_cos[i]);
+                    c_sin[i] = madd(column[i], sin_qd2, c_sin[i]);
                 }
             }
             for i in 0..N_SEG {
-                b[i] -= sin[i] * c_cos[i] - cos[i] * c_sin[i];
+                b[i] -= madd(sin[i], c_cos[i], -(cos[i] * c_sin[i]));
             }
             return;
+        }
+        for i in 0..N_SEG {
+            b[i] -= gravity * (self.lever_x[i] * cos[i] - self.lever_y[i] * sin[i]);
         }
         for i in 0..N_SEG {
             a[i][i] = self.c[i][i];
@@ -383,7 +389,7 @@ mod tests {
         let (q, qd) = rng.state(1.0, 5.0);
         let mut a = [[0.0; LANES]; N_SEG];
         let mut b: [f64; N_SEG] = std::array::from_fn(|_| rng.uniform(-100.0, 100.0));
-        fast.assemble(&Trig::new(&q), &qd.into(), 9.81, &mut a, &mut b);
+        fast.assemble::<false>(&Trig::new(&q), &qd.into(), 9.81, &mut a, &mut b);
         (fast, a, b)
     }
 

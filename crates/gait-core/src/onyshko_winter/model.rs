@@ -376,7 +376,7 @@ impl OnyshkoWinter {
         s: f64,
     ) -> Option<Q> {
         let trig = Trig::new_portable::<true>(q);
-        self.accelerations_portable(phase, &trig, qd, moments, s)
+        self.accelerations_with::<true>(phase, &trig, qd, moments, s)
     }
 
     /// [`Self::accelerations`], also writing the trigonometry of θ into `trig` (the
@@ -394,12 +394,13 @@ impl OnyshkoWinter {
     ///
     /// On an x86-64 CPU with AVX2 and FMA (checked at run time) the trigonometry and the
     /// solve run as one function compiled for them: wider vectors, three-operand
-    /// instructions, the trigonometry's multiply-adds fused ([`crate::math::madd`]; −4 % on
-    /// a simulated step), and no copies of the trigonometry or of θ̈ between layers. Fusing
-    /// rounds once where the portable path rounds twice, so the two paths agree to
-    /// rounding, not bitwise (tested: 1e-12 of the largest component). The assembly is not
-    /// fused: its multiply-adds sit on the accumulation chains, and fusing them measured
-    /// ≈ 4 ns slower per evaluation.
+    /// instructions, the trigonometry's and the assembly's multiply-adds fused
+    /// ([`crate::math::madd`]; −4 % and −2.5 % on a simulated step), and no copies of the
+    /// trigonometry or of θ̈ between layers. Fusing rounds once where the portable path
+    /// rounds twice, so the two paths agree to rounding, not bitwise (tested: 1e-12 of the
+    /// largest component). (Session 4 measured the fused assembly ≈ 4 ns slower per
+    /// evaluation; with the trigonometry carried and the evaluation in one function it is
+    /// 0.7 M instructions and ≈ 2.5 % faster on the RK4 step.)
     #[allow(clippy::too_many_arguments)] // the inputs of an evaluation plus its two outputs
     pub fn accelerations_and_trig(
         &self,
@@ -473,7 +474,7 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Option<Q> {
-        self.accelerations_portable(phase, trig, qd, moments, s)
+        self.accelerations_with::<true>(phase, trig, qd, moments, s)
     }
 
     /// [`TrigAnchor::trig_of`] then [`Self::accelerations_portable`], compiled for AVX2 and
@@ -496,11 +497,11 @@ impl OnyshkoWinter {
         anchor: &mut TrigAnchor,
     ) -> Option<Q> {
         *trig = anchor.trig_of::<true>(q);
-        self.accelerations_portable(phase, trig, qd, moments, s)
+        self.accelerations_with::<true>(phase, trig, qd, moments, s)
     }
 
-    /// The body of every variant, inlined into each: θ̈, or `None` if the mass matrix is
-    /// not positive definite.
+    /// The body of the portable variants: θ̈, or `None` if the mass matrix is not positive
+    /// definite ([`Self::accelerations_with`], unfused).
     #[inline(always)]
     #[doc(hidden)]
     pub fn accelerations_portable(
@@ -511,10 +512,25 @@ impl OnyshkoWinter {
         moments: &Moments,
         s: f64,
     ) -> Option<Q> {
+        self.accelerations_with::<false>(phase, trig, qd, moments, s)
+    }
+
+    /// The body of every variant, inlined into each, the assembly's multiply-adds fused
+    /// when `FUSED` ([`crate::math::madd`]; the AVX2 variants).
+    #[inline(always)]
+    #[doc(hidden)]
+    pub fn accelerations_with<const FUSED: bool>(
+        &self,
+        phase: Phase,
+        trig: &Trig,
+        qd: &Q,
+        moments: &Moments,
+        s: f64,
+    ) -> Option<Q> {
         let qd: [f64; N_SEG] = (*qd).into();
         let mut a = [[0.0; LANES]; N_SEG];
         let mut b: [f64; N_SEG] = self.moment_forces(phase, moments).into();
-        self.fast[phase.index()].assemble(trig, &qd, self.params.gravity, &mut a, &mut b);
+        self.fast[phase.index()].assemble::<FUSED>(trig, &qd, self.params.gravity, &mut a, &mut b);
         if let Some(gap) = &self.layouts[phase.index()].hip_gap {
             add_hip_spring(
                 gap,

@@ -432,7 +432,7 @@ impl<'a> PhaseSystem<'a> {
     /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    #[inline(never)]
+    #[inline]
     unsafe fn derivative_in_avx2<const P: usize>(
         &self,
         y: &State,
@@ -479,7 +479,7 @@ impl<'a> PhaseSystem<'a> {
                 cache.trig = cache.anchor.trig_of::<FUSED>(&cache.q);
             }
             self.model
-                .accelerations_portable(phase, &cache.trig, &qd, moments, self.s)
+                .accelerations_with::<FUSED>(phase, &cache.trig, &qd, moments, self.s)
         };
         let Some(qdd) = solved else {
             return false;
