@@ -29,7 +29,7 @@
 //! [`cholesky_solve_block`] is used.
 
 use super::chain::{perp, ChainCoefficients, PointMap, Trig, N_SEG};
-use crate::math::{Matrix, Vec2, Vector};
+use crate::math::{madd, Matrix, Vec2, Vector};
 
 /// Lanes of a padded row: seven entries and a zero, a whole number of vector registers (the
 /// same lanes as [`Trig`]'s).
@@ -237,17 +237,18 @@ const HAT: usize = 3;
 /// The inverse of a small symmetric positive definite matrix in closed form (its adjugate over
 /// its determinant: one division, no dependent chain), reading the upper triangle only.
 /// `None` unless every leading principal minor is positive (Sylvester's criterion), which
-/// also rejects NaN.
+/// also rejects NaN. `FUSED` as in [`crate::math::madd`] (each cofactor one multiply-add).
 pub trait SpdInverse: Sized {
     /// The inverse, or `None` if the matrix is not positive definite.
-    fn spd_inverse(&self) -> Option<Self>;
+    fn spd_inverse<const FUSED: bool>(&self) -> Option<Self>;
 }
 
 impl SpdInverse for Matrix<2, 2> {
     #[inline(always)]
-    fn spd_inverse(&self) -> Option<Self> {
+    fn spd_inverse<const FUSED: bool>(&self) -> Option<Self> {
+        let madd = madd::<FUSED>;
         let (m00, m01, m11) = (self[(0, 0)], self[(0, 1)], self[(1, 1)]);
-        let det = m00 * m11 - m01 * m01;
+        let det = madd(m00, m11, -(m01 * m01));
         if !(m00 > 0.0 && det > 0.0) {
             return None;
         }
@@ -259,17 +260,18 @@ impl SpdInverse for Matrix<2, 2> {
 
 impl SpdInverse for Matrix<3, 3> {
     #[inline(always)]
-    fn spd_inverse(&self) -> Option<Self> {
+    fn spd_inverse<const FUSED: bool>(&self) -> Option<Self> {
+        let madd = madd::<FUSED>;
         let (m00, m01, m02) = (self[(0, 0)], self[(0, 1)], self[(0, 2)]);
         let (m11, m12, m22) = (self[(1, 1)], self[(1, 2)], self[(2, 2)]);
         // Cofactors (the adjugate of a symmetric matrix is symmetric).
-        let c00 = m11 * m22 - m12 * m12;
-        let c01 = m02 * m12 - m01 * m22;
-        let c02 = m01 * m12 - m02 * m11;
-        let c11 = m00 * m22 - m02 * m02;
-        let c12 = m01 * m02 - m00 * m12;
-        let c22 = m00 * m11 - m01 * m01;
-        let det = m00 * c00 + m01 * c01 + m02 * c02;
+        let c00 = madd(m11, m22, -(m12 * m12));
+        let c01 = madd(m02, m12, -(m01 * m22));
+        let c02 = madd(m01, m12, -(m02 * m11));
+        let c11 = madd(m00, m22, -(m02 * m02));
+        let c12 = madd(m01, m02, -(m00 * m12));
+        let c22 = madd(m00, m11, -(m01 * m01));
+        let det = madd(m02, c02, madd(m01, c01, m00 * c00));
         if !(m00 > 0.0 && c22 > 0.0 && det > 0.0) {
             return None;
         }
@@ -289,24 +291,55 @@ impl SpdInverse for Matrix<3, 3> {
     }
 }
 
+/// `c + Σ_k x(k)·y(k)`, the terms added in order of `k`, each a multiply-add (fused when
+/// `FUSED`): the small matrix products of the tree solves, written out so that the AVX2
+/// build fuses them (nalgebra's products round every product and every sum).
+#[inline(always)]
+fn sum_products<const FUSED: bool, const K: usize>(
+    c: f64,
+    x: impl Fn(usize) -> f64,
+    y: impl Fn(usize) -> f64,
+) -> f64 {
+    let mut acc = c;
+    for k in 0..K {
+        acc = madd::<FUSED>(x(k), y(k), acc);
+    }
+    acc
+}
+
+/// The `R × C` matrix of `f(i, j)`, by loops in line (nalgebra's `from_fn` may stay a call,
+/// compiled without the caller's target features: its multiply-adds would then be library
+/// calls).
+#[inline(always)]
+fn filled<const R: usize, const C: usize>(f: impl Fn(usize, usize) -> f64) -> Matrix<R, C> {
+    let mut m = Matrix::<R, C>::zeros();
+    for i in 0..R {
+        for j in 0..C {
+            m[(i, j)] = f(i, j);
+        }
+    }
+    m
+}
+
 /// The `R × C` block of `a` at (`row`, `col`).
 #[inline(always)]
 fn block<const R: usize, const C: usize>(a: &MassRows, row: usize, col: usize) -> Matrix<R, C> {
-    Matrix::<R, C>::from_fn(|i, j| a[row + i][col + j])
+    filled::<R, C>(|i, j| a[row + i][col + j])
 }
 
 /// The `R` entries of `b` from `row`.
 #[inline(always)]
 fn segment<const R: usize>(b: &[f64; N_SEG], row: usize) -> Vector<R> {
-    Vector::<R>::from_fn(|i, _| b[row + i])
+    filled::<R, 1>(|i, _| b[row + i])
 }
 
 /// Solve the arrow-shaped system of Phases 2–4 (see the module docs) for `b`, in place. The
 /// root block is the `R` rows before the HAT (`R = 3` with the right foot free, `R = 2` in
 /// Phase 3, whose row 0 is not part of the system and is left alone). `false` if a block or
-/// the Schur complement is not positive definite (so neither is `[a_ij]`).
+/// the Schur complement is not positive definite (so neither is `[a_ij]`). `FUSED` as in
+/// [`crate::math::madd`].
 #[inline(always)]
-pub fn solve_arrow<const R: usize>(a: &MassRows, b: &mut [f64; N_SEG]) -> bool
+pub fn solve_arrow<const R: usize, const FUSED: bool>(a: &MassRows, b: &mut [f64; N_SEG]) -> bool
 where
     Matrix<R, R>: SpdInverse,
 {
@@ -315,22 +348,40 @@ where
     let a_hat = a[HAT][HAT];
     let a_root_hat = block::<R, 1>(a, root, HAT);
     let a_root_left = block::<R, 3>(a, root, left);
-    let (Some(left_inv), true) = (block::<3, 3>(a, left, left).spd_inverse(), a_hat > 0.0) else {
+    let (Some(left_inv), true) = (
+        block::<3, 3>(a, left, left).spd_inverse::<FUSED>(),
+        a_hat > 0.0,
+    ) else {
         return false;
     };
     let hat_inv = 1.0 / a_hat;
     let (b_root, b_hat, b_left) = (segment::<R>(b, root), b[HAT], segment::<3>(b, left));
     // Eliminate the leaves: W = A_RL A_LL⁻¹, S = A_RR − a_RH a_HR / a_HH − W A_LR.
-    let w = a_root_left * left_inv;
-    let schur = block::<R, R>(a, root, root)
-        - a_root_hat * a_root_hat.transpose() * hat_inv
-        - w * a_root_left.transpose();
-    let Some(schur_inv) = schur.spd_inverse() else {
+    let w = filled::<R, 3>(|i, j| {
+        sum_products::<FUSED, 3>(0.0, |k| a_root_left[(i, k)], |k| left_inv[(k, j)])
+    });
+    let hat_scaled = a_root_hat * hat_inv;
+    let schur = filled::<R, R>(|i, j| {
+        let less_hat = madd::<FUSED>(-hat_scaled[i], a_root_hat[j], a[root + i][root + j]);
+        sum_products::<FUSED, 3>(less_hat, |k| -w[(i, k)], |k| a_root_left[(j, k)])
+    });
+    let Some(schur_inv) = schur.spd_inverse::<FUSED>() else {
         return false;
     };
-    let x_root = schur_inv * (b_root - a_root_hat * (b_hat * hat_inv) - w * b_left);
-    let x_hat = (b_hat - a_root_hat.dot(&x_root)) * hat_inv;
-    let x_left = left_inv * (b_left - a_root_left.transpose() * x_root);
+    let b_hat_scaled = b_hat * hat_inv;
+    let reduced = filled::<R, 1>(|i, _| {
+        let less_hat = madd::<FUSED>(-a_root_hat[i], b_hat_scaled, b_root[i]);
+        sum_products::<FUSED, 3>(less_hat, |k| -w[(i, k)], |k| b_left[k])
+    });
+    let x_root =
+        filled::<R, 1>(|i, _| sum_products::<FUSED, R>(0.0, |k| schur_inv[(i, k)], |k| reduced[k]));
+    let x_hat = sum_products::<FUSED, R>(b_hat, |k| -a_root_hat[k], |k| x_root[k]) * hat_inv;
+    let b_left_less = filled::<3, 1>(|i, _| {
+        sum_products::<FUSED, R>(b_left[i], |k| -a_root_left[(k, i)], |k| x_root[k])
+    });
+    let x_left = filled::<3, 1>(|i, _| {
+        sum_products::<FUSED, 3>(0.0, |k| left_inv[(i, k)], |k| b_left_less[k])
+    });
     b[root..HAT].copy_from_slice(x_root.as_slice());
     b[HAT] = x_hat;
     b[left..].copy_from_slice(x_left.as_slice());
@@ -340,11 +391,12 @@ where
 /// Solve the 3 × 3 diagonal block of `a` at `start` for the same rows of `b`, in place, by
 /// its closed-form inverse. `false` if the block is not positive definite.
 #[inline(always)]
-pub fn solve_spd3(a: &MassRows, b: &mut [f64; N_SEG], start: usize) -> bool {
-    let Some(inv) = block::<3, 3>(a, start, start).spd_inverse() else {
+pub fn solve_spd3<const FUSED: bool>(a: &MassRows, b: &mut [f64; N_SEG], start: usize) -> bool {
+    let Some(inv) = block::<3, 3>(a, start, start).spd_inverse::<FUSED>() else {
         return false;
     };
-    let x = inv * segment::<3>(b, start);
+    let rhs = segment::<3>(b, start);
+    let x = filled::<3, 1>(|i, _| sum_products::<FUSED, 3>(0.0, |k| inv[(i, k)], |k| rhs[k]));
     b[start..start + 3].copy_from_slice(x.as_slice());
     true
 }
@@ -354,20 +406,31 @@ pub fn solve_spd3(a: &MassRows, b: &mut [f64; N_SEG], start: usize) -> bool {
 /// complement of the last two is inverted the same way. `false` if the block is not
 /// positive definite.
 #[inline(always)]
-pub fn solve_spd4(a: &MassRows, b: &mut [f64; N_SEG], start: usize) -> bool {
+pub fn solve_spd4<const FUSED: bool>(a: &MassRows, b: &mut [f64; N_SEG], start: usize) -> bool {
     let (first, second) = (start, start + 2);
-    let Some(p_inv) = block::<2, 2>(a, first, first).spd_inverse() else {
+    let Some(p_inv) = block::<2, 2>(a, first, first).spd_inverse::<FUSED>() else {
         return false;
     };
     let q = block::<2, 2>(a, second, first);
-    let w = q * p_inv;
-    let schur = block::<2, 2>(a, second, second) - w * q.transpose();
-    let Some(schur_inv) = schur.spd_inverse() else {
+    let w = filled::<2, 2>(|i, j| sum_products::<FUSED, 2>(0.0, |k| q[(i, k)], |k| p_inv[(k, j)]));
+    let schur = filled::<2, 2>(|i, j| {
+        sum_products::<FUSED, 2>(a[second + i][second + j], |k| -w[(i, k)], |k| q[(j, k)])
+    });
+    let Some(schur_inv) = schur.spd_inverse::<FUSED>() else {
         return false;
     };
     let (b_first, b_second) = (segment::<2>(b, first), segment::<2>(b, second));
-    let x_second = schur_inv * (b_second - w * b_first);
-    let x_first = p_inv * (b_first - q.transpose() * x_second);
+    let reduced = filled::<2, 1>(|i, _| {
+        sum_products::<FUSED, 2>(b_second[i], |k| -w[(i, k)], |k| b_first[k])
+    });
+    let x_second =
+        filled::<2, 1>(|i, _| sum_products::<FUSED, 2>(0.0, |k| schur_inv[(i, k)], |k| reduced[k]));
+    let b_first_less = filled::<2, 1>(|i, _| {
+        sum_products::<FUSED, 2>(b_first[i], |k| -q[(k, i)], |k| x_second[k])
+    });
+    let x_first = filled::<2, 1>(|i, _| {
+        sum_products::<FUSED, 2>(0.0, |k| p_inv[(i, k)], |k| b_first_less[k])
+    });
     b[first..second].copy_from_slice(x_first.as_slice());
     b[second..start + 4].copy_from_slice(x_second.as_slice());
     true
@@ -393,12 +456,12 @@ mod tests {
         (fast, a, b)
     }
 
-    /// The tree-structured solves agree with the dense `L D Lᵀ` on the same blocks to 1e-11
-    /// of the largest component, at random states ±1 rad about the posture (two backward-
-    /// stable solves of a system with condition number κ differ by ≈ κ·ε in the solution;
-    /// measured worst over these 8 000 systems 1.1e-13, so the bound leaves a factor 100
-    /// for other postures), and the zero pattern they rely on holds exactly in Phases 2–4
-    /// and not in Phase 1.
+    /// The tree-structured solves, with their multiply-adds fused (the AVX2 build) and not,
+    /// agree with the dense `L D Lᵀ` on the same blocks to 1e-11 of the largest component,
+    /// at random states ±1 rad about the posture (two backward-stable solves of a system
+    /// with condition number κ differ by ≈ κ·ε in the solution; measured worst over these
+    /// 8 000 systems 1.1e-13, so the bound leaves a factor 100 for other postures), and the
+    /// zero pattern they rely on holds exactly in Phases 2–4 and not in Phase 1.
     #[test]
     fn tree_solves_match_the_dense_factorisation() {
         let model = OnyshkoWinter::table_a1();
@@ -418,27 +481,37 @@ mod tests {
                 (Phase::ToePivot, 0),
             ] {
                 let (_, a, b) = system(&model, phase, &mut rng);
-                let (mut tree, mut dense) = (b, b);
+                let (mut tree, mut fused, mut dense) = (b, b, b);
                 let ok = if root == 0 {
-                    solve_arrow::<3>(&a, &mut tree) && cholesky_solve_block::<7>(&a, &mut dense, 0)
+                    solve_arrow::<3, false>(&a, &mut tree)
+                        && solve_arrow::<3, true>(&a, &mut fused)
+                        && cholesky_solve_block::<7>(&a, &mut dense, 0)
                 } else {
-                    solve_arrow::<2>(&a, &mut tree) && cholesky_solve_block::<6>(&a, &mut dense, 1)
+                    solve_arrow::<2, false>(&a, &mut tree)
+                        && solve_arrow::<2, true>(&a, &mut fused)
+                        && cholesky_solve_block::<6>(&a, &mut dense, 1)
                 };
                 assert!(ok, "{phase}");
-                assert!(
-                    close(&tree[root..], &dense[root..]),
-                    "{phase}: {tree:?} vs {dense:?}"
-                );
-                assert_eq!(tree[..root], b[..root], "row 0 untouched in Phase 3");
+                for x in [&tree, &fused] {
+                    assert!(
+                        close(&x[root..], &dense[root..]),
+                        "{phase}: {x:?} vs {dense:?}"
+                    );
+                    assert_eq!(x[..root], b[..root], "row 0 untouched in Phase 3");
+                }
             }
             let (_, a, b) = system(&model, Phase::DoubleSupport, &mut rng);
-            let (mut blocks, mut dense) = (b, b);
-            assert!(solve_spd3(&a, &mut blocks, 0) && solve_spd4(&a, &mut blocks, 3));
+            let (mut blocks, mut fused, mut dense) = (b, b, b);
+            assert!(
+                solve_spd3::<false>(&a, &mut blocks, 0) && solve_spd4::<false>(&a, &mut blocks, 3)
+            );
+            assert!(solve_spd3::<true>(&a, &mut fused, 0) && solve_spd4::<true>(&a, &mut fused, 3));
             assert!(
                 cholesky_solve_block::<3>(&a, &mut dense, 0)
                     && cholesky_solve_block::<4>(&a, &mut dense, 3)
             );
             assert!(close(&blocks, &dense), "{blocks:?} vs {dense:?}");
+            assert!(close(&fused, &dense), "{fused:?} vs {dense:?}");
         }
     }
 
@@ -454,7 +527,11 @@ mod tests {
                 let mut broken = a;
                 broken[row][row] = bad * a[row][row].abs();
                 let mut x = b;
-                assert!(!solve_arrow::<3>(&broken, &mut x), "row {row}, {bad}");
+                assert!(
+                    !solve_arrow::<3, false>(&broken, &mut x),
+                    "row {row}, {bad}"
+                );
+                assert!(!solve_arrow::<3, true>(&broken, &mut x), "row {row}, {bad}");
                 assert!(
                     !cholesky_solve_block::<7>(&broken, &mut x, 0),
                     "row {row}, {bad}"
@@ -467,7 +544,8 @@ mod tests {
             broken[row][row] = -a[row][row];
             let mut x = b;
             assert!(
-                !(solve_spd3(&broken, &mut x, 0) && solve_spd4(&broken, &mut x, 3)),
+                !(solve_spd3::<false>(&broken, &mut x, 0)
+                    && solve_spd4::<false>(&broken, &mut x, 3)),
                 "{row}"
             );
         }

@@ -544,16 +544,18 @@ impl OnyshkoWinter {
         }
         let arrow = self.fast[phase.index()].arrow();
         let solved = match phase {
-            Phase::DoubleSupport => solve_spd3(&a, &mut b, 0) && solve_spd4(&a, &mut b, 3),
+            Phase::DoubleSupport => {
+                solve_spd3::<FUSED>(&a, &mut b, 0) && solve_spd4::<FUSED>(&a, &mut b, 3)
+            }
             Phase::FootFlat => {
                 b[seg::RIGHT_FOOT] = 0.0;
                 if arrow {
-                    solve_arrow::<2>(&a, &mut b)
+                    solve_arrow::<2, FUSED>(&a, &mut b)
                 } else {
                     cholesky_solve_block::<6>(&a, &mut b, 1)
                 }
             }
-            Phase::HeelPivot | Phase::ToePivot if arrow => solve_arrow::<3>(&a, &mut b),
+            Phase::HeelPivot | Phase::ToePivot if arrow => solve_arrow::<3, FUSED>(&a, &mut b),
             Phase::HeelPivot | Phase::ToePivot => cholesky_solve_block::<7>(&a, &mut b, 0),
         };
         solved.then(|| Q::from(b))
