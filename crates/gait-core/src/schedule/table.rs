@@ -124,18 +124,26 @@ pub struct TablePiece {
     hi: f64,
     /// `x_i`, the origin of the cubic (s or %).
     origin: f64,
-    piece: Piece,
+    /// The piece's coefficients by power, `by_power[k][j]` = `c_k` of joint `j`: the
+    /// transpose of a [`Piece`], so that Horner's rule runs over the six joints as vector
+    /// lanes.
+    by_power: [[f64; N_MOMENTS]; 4],
 }
 
 impl TablePiece {
-    /// Moments (N·m) at time `t` (s), or `None` if `t` is outside the piece.
+    /// Moments (N·m) at time `t` (s), or `None` if `t` is outside the piece. Each joint's
+    /// value is [`cubic`]'s arithmetic, so bitwise [`MomentTable::at_time`]'s.
     #[inline]
     pub fn at(&self, t: f64) -> Option<Moments> {
         let x = self.time_base.to_table(t - self.shift);
         if !(x >= self.lo && x < self.hi) {
             return None;
         }
-        Some(cubic(&self.piece, x - self.origin))
+        let dx = x - self.origin;
+        let [c0, c1, c2, c3] = &self.by_power;
+        let value: [f64; N_MOMENTS] =
+            std::array::from_fn(|j| c0[j] + dx * (c1[j] + dx * (c2[j] + dx * c3[j])));
+        Some(Moments::from(value))
     }
 }
 
@@ -406,7 +414,10 @@ impl MomentTable {
             lo: if i == 0 { x_first.next_up() } else { origin },
             hi,
             origin,
-            piece: *self.pieces.get(i)?,
+            by_power: {
+                let piece = self.pieces.get(i)?;
+                std::array::from_fn(|k| std::array::from_fn(|j| piece[j][k]))
+            },
         })
     }
 
