@@ -132,7 +132,7 @@ pub struct TablePiece {
 
 impl TablePiece {
     /// Moments (N·m) at time `t` (s), or `None` if `t` is outside the piece. Each joint's
-    /// value is [`cubic`]'s arithmetic, so bitwise [`MomentTable::at_time`]'s.
+    /// value is the table's own Horner arithmetic, so bitwise [`MomentTable::at_time`]'s.
     #[inline]
     pub fn at(&self, t: f64) -> Option<Moments> {
         let x = self.time_base.to_table(t - self.shift);
