@@ -77,7 +77,8 @@ impl FastCoefficients {
         self.arrow
     }
 
-    /// `([a_ij], b)` without the joint-moment and spring terms (added by the caller).
+    /// `([a_ij], b)` without the joint-moment and spring terms (added by the caller);
+    /// `FUSED` as in [`crate::math::madd`] (the cosine-only path's multiply-adds).
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // constant-bound loops over several arrays at once
     pub fn assemble<const FUSED: bool>(

@@ -387,7 +387,7 @@ impl OnyshkoWinter {
     /// The simulator's evaluations follow the state in small steps (RK4 at h = 1e-4 moves
     /// an angle ≈ 1e-3 rad per step), so most of them carry the last full computation by
     /// the angle-sum identities instead of reducing and evaluating seven sines and cosines:
-    /// −1.7 M instructions and ≈ −5 % time on a simulated RK4 step. Carried values stay
+    /// −1.4 M instructions and ≈ −5 % time on a simulated RK4 step. Carried values stay
     /// within 3.4e-16 of libm (tested; 2.2e-16 measured, as for the full kernel), but they
     /// are not bitwise those of the full kernel, so an evaluation's last bits depend on
     /// where the anchor was.
@@ -477,7 +477,7 @@ impl OnyshkoWinter {
         self.accelerations_with::<true>(phase, trig, qd, moments, s)
     }
 
-    /// [`TrigAnchor::trig_of`] then [`Self::accelerations_portable`], compiled for AVX2 and
+    /// [`TrigAnchor::trig_of`] then [`Self::accelerations_with`], compiled for AVX2 and
     /// FMA as one function, fused.
     ///
     /// # Safety

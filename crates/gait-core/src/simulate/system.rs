@@ -410,7 +410,7 @@ impl<'a> PhaseSystem<'a> {
         self.derivative_portable(y, moments, dydt)
     }
 
-    /// [`Self::derivative`] compiled for AVX2 and FMA, the trigonometry fused.
+    /// [`Self::derivative`] compiled for AVX2 and FMA, its multiply-adds fused.
     ///
     /// # Safety
     /// The CPU must support AVX2 and FMA.
