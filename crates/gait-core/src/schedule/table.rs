@@ -94,17 +94,18 @@ impl TimeBase {
     }
 }
 
-/// Interval polynomial coefficients `[c0, c1, c2, c3]` for each joint.
-type Piece = [[f64; 4]; N_MOMENTS];
+/// Interval polynomial coefficients by power: `piece[k][j]` is `c_k` of joint `j`, so that
+/// Horner's rule runs over the six joints as vector lanes.
+type Piece = [[f64; N_MOMENTS]; 4];
 
 /// `Σ_k c_k dx^k` for each joint, by Horner's rule: the one evaluation of a piece, shared
 /// by [`MomentTable::at_knot_coordinate`] and [`TablePiece::at`] so that they agree bitwise.
 #[inline(always)]
 fn cubic(piece: &Piece, dx: f64) -> Moments {
-    Moments::from_fn(|j, _| {
-        let [c0, c1, c2, c3] = piece[j];
-        c0 + dx * (c1 + dx * (c2 + dx * c3))
-    })
+    let [c0, c1, c2, c3] = piece;
+    let value: [f64; N_MOMENTS] =
+        std::array::from_fn(|j| c0[j] + dx * (c1[j] + dx * (c2[j] + dx * c3[j])));
+    Moments::from(value)
 }
 
 /// One interval of a [`MomentTable`] ([`MomentTable::piece_at`]): while the table
@@ -124,26 +125,19 @@ pub struct TablePiece {
     hi: f64,
     /// `x_i`, the origin of the cubic (s or %).
     origin: f64,
-    /// The piece's coefficients by power, `by_power[k][j]` = `c_k` of joint `j`: the
-    /// transpose of a [`Piece`], so that Horner's rule runs over the six joints as vector
-    /// lanes.
-    by_power: [[f64; N_MOMENTS]; 4],
+    piece: Piece,
 }
 
 impl TablePiece {
-    /// Moments (N·m) at time `t` (s), or `None` if `t` is outside the piece. Each joint's
-    /// value is the table's own Horner arithmetic, so bitwise [`MomentTable::at_time`]'s.
+    /// Moments (N·m) at time `t` (s), or `None` if `t` is outside the piece: the table's
+    /// own evaluation of the piece, so bitwise [`MomentTable::at_time`]'s.
     #[inline]
     pub fn at(&self, t: f64) -> Option<Moments> {
         let x = self.time_base.to_table(t - self.shift);
         if !(x >= self.lo && x < self.hi) {
             return None;
         }
-        let dx = x - self.origin;
-        let [c0, c1, c2, c3] = &self.by_power;
-        let value: [f64; N_MOMENTS] =
-            std::array::from_fn(|j| c0[j] + dx * (c1[j] + dx * (c2[j] + dx * c3[j])));
-        Some(Moments::from(value))
+        Some(cubic(&self.piece, x - self.origin))
     }
 }
 
@@ -414,10 +408,7 @@ impl MomentTable {
             lo: if i == 0 { x_first.next_up() } else { origin },
             hi,
             origin,
-            by_power: {
-                let piece = self.pieces.get(i)?;
-                std::array::from_fn(|k| std::array::from_fn(|j| piece[j][k]))
-            },
+            piece: *self.pieces.get(i)?,
         })
     }
 
@@ -472,7 +463,12 @@ fn linear_pieces(x: &[f64], y: &[[f64; N_MOMENTS]]) -> Vec<Piece> {
         .zip(y.windows(2))
         .map(|(xw, yw)| {
             let h = xw[1] - xw[0];
-            std::array::from_fn(|j| [yw[0][j], (yw[1][j] - yw[0][j]) / h, 0.0, 0.0])
+            [
+                yw[0],
+                std::array::from_fn(|j| (yw[1][j] - yw[0][j]) / h),
+                [0.0; N_MOMENTS],
+                [0.0; N_MOMENTS],
+            ]
         })
         .collect()
 }
@@ -506,18 +502,21 @@ fn natural_second_derivatives(x: &[f64], y: &[f64]) -> Vec<f64> {
 }
 
 fn spline_pieces(x: &[f64], y: &[[f64; N_MOMENTS]]) -> Vec<Piece> {
-    let mut pieces = vec![[[0.0; 4]; N_MOMENTS]; x.len() - 1];
+    let mut pieces = vec![[[0.0; N_MOMENTS]; 4]; x.len() - 1];
     for j in 0..N_MOMENTS {
         let yj: Vec<f64> = y.iter().map(|r| r[j]).collect();
         let sigma = natural_second_derivatives(x, &yj);
         for (i, piece) in pieces.iter_mut().enumerate() {
             let h = x[i + 1] - x[i];
-            piece[j] = [
+            let coefficients = [
                 yj[i],
                 (yj[i + 1] - yj[i]) / h - h * (2.0 * sigma[i] + sigma[i + 1]) / 6.0,
                 sigma[i] / 2.0,
                 (sigma[i + 1] - sigma[i]) / (6.0 * h),
             ];
+            for (by_power, c) in piece.iter_mut().zip(coefficients) {
+                by_power[j] = c;
+            }
         }
     }
     pieces

@@ -134,7 +134,13 @@ fn cubic_spline_is_c2_at_knots() {
         vals.clone(),
     )
     .unwrap();
-    let pieces = tab.pieces();
+    // `[c0, c1, c2, c3]` of joint `j` (pieces are stored by power).
+    let joint = |piece: &[[f64; 6]; 4], j: usize| piece.map(|by_power| by_power[j]);
+    let pieces: Vec<[[f64; 4]; 6]> = tab
+        .pieces()
+        .iter()
+        .map(|p| std::array::from_fn(|j| joint(p, j)))
+        .collect();
     assert_eq!(pieces.len(), x.len() - 1);
     for j in 0..6 {
         let scale = [1.0, 1e2, 1e4];
