@@ -91,13 +91,13 @@ impl FastCoefficients {
     ) {
         let qd2: [f64; N_SEG] = std::array::from_fn(|j| qd[j] * qd[j]);
         let (cos, sin) = (&trig.cos, &trig.sin);
+        // Fused when `FUSED` (the AVX2 build): one rounding less per product and sum, and
+        // fewer instructions (−0.7 M on a simulated RK4 step, ≈ −2.5 % time).
+        let madd = crate::math::madd::<FUSED>;
+        for i in 0..N_SEG {
+            b[i] -= gravity * madd(self.lever_x[i], cos[i], -(self.lever_y[i] * sin[i]));
+        }
         if self.cosine_only {
-            // Fused when `FUSED` (the AVX2 build): one rounding less per product and sum,
-            // and fewer instructions (−0.7 M on a simulated RK4 step, ≈ −2.5 % time).
-            let madd = crate::math::madd::<FUSED>;
-            for i in 0..N_SEG {
-                b[i] -= gravity * madd(self.lever_x[i], cos[i], -(self.lever_y[i] * sin[i]));
-            }
             // a_ij = c_ij cos(θ_i − θ_j), and the velocity terms by two products with the
             // symmetric [c_ij]:
             // Σ_j c_ij sin(θ_i − θ_j) θ̇_j² = sin θ_i Σ_j c_ij cos θ_j θ̇_j²
@@ -119,9 +119,6 @@ impl FastCoefficients {
                 b[i] -= madd(sin[i], c_cos[i], -(cos[i] * c_sin[i]));
             }
             return;
-        }
-        for i in 0..N_SEG {
-            b[i] -= gravity * (self.lever_x[i] * cos[i] - self.lever_y[i] * sin[i]);
         }
         for i in 0..N_SEG {
             a[i][i] = self.c[i][i];
