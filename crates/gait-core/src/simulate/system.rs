@@ -338,11 +338,7 @@ impl<'a> PhaseSystem<'a> {
     /// θ̇ of `y`, with θ̇1 = 0 in Phase 3.
     #[inline]
     pub fn velocities(&self, y: &State) -> Q {
-        let mut qd: Q = y.fixed_rows::<7>(7).into_owned();
-        if self.phase == Phase::FootFlat {
-            qd[0] = 0.0;
-        }
-        qd
+        velocities_in(self.phase, y)
     }
 
     /// θ̈ at `(t, y)` (rad/s²), cached as [`Self::kinematics`] caches it.
@@ -465,10 +461,7 @@ impl<'a> PhaseSystem<'a> {
         dydt: &mut State,
     ) -> bool {
         let phase = Phase::ALL[P];
-        let mut qd: Q = y.fixed_rows::<7>(7).into_owned();
-        if phase == Phase::FootFlat {
-            qd[0] = 0.0;
-        }
+        let qd = velocities_in(phase, y);
         let solved = {
             // The borrow ends with this block; the model does not look at the cache.
             let mut cache = self.cache.trig.borrow_mut();
@@ -510,6 +503,16 @@ impl<'a> PhaseSystem<'a> {
         cache.moments = *moments;
         cache.reactions = None;
     }
+}
+
+/// θ̇ of `y` in `phase`, with θ̇1 = 0 in Phase 3 (the right foot is held flat).
+#[inline(always)]
+fn velocities_in(phase: Phase, y: &State) -> Q {
+    let mut qd: Q = y.fixed_rows::<7>(7).into_owned();
+    if phase == Phase::FootFlat {
+        qd[0] = 0.0;
+    }
+    qd
 }
 
 impl OdeSystem<NY> for PhaseSystem<'_> {
